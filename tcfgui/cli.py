@@ -1,0 +1,140 @@
+"""The ``tcfgui`` command: the GUI by default, sub-commands for headless work.
+
+Exit codes (DESIGN.md §4.3): 0 success; 2 invalid input (one line on stderr
+naming file and field, no traceback); 3 the pose set cannot determine the tool.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from tcfgui import __version__
+from tcfgui.core.errors import DegeneratePoseSetError, InputError
+
+EXIT_OK, EXIT_INPUT, EXIT_DEGENERATE = 0, 2, 3
+
+
+class UsageError(InputError):
+    """Bad command-line arguments."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str):  # noqa: D102 - argparse API
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _cmd_fk(args: argparse.Namespace) -> int:
+    from tcfgui.core.robot_io import load_robot
+
+    robot = load_robot(args.robot)
+    q = np.array([_parse_number(v, f"--joints value {i + 1}") for i, v in enumerate(args.joints)])
+    if args.deg:
+        q = np.radians(q)
+    T = robot.fk(q)
+    print(json.dumps({"robot": robot.name, "T_base_flange": np.round(T, 9).tolist()}))
+    return EXIT_OK
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from tcfgui.core.poseset import load_poseset
+    from tcfgui.core.solve import format_solution_text, solve_poseset
+
+    solution = solve_poseset(load_poseset(args.file), method=args.method)
+    if args.json:
+        print(json.dumps(solution.to_json(), indent=2))
+    else:
+        print(format_solution_text(solution, args.file))
+    return EXIT_OK
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from tcfgui.core.exports import export_tool
+    from tcfgui.core.poseset import load_poseset
+    from tcfgui.core.solve import solve_poseset
+
+    solution = solve_poseset(load_poseset(args.file), method=args.method)
+    print(export_tool(solution.T_flange_tool, args.format, name=args.name))
+    return EXIT_OK
+
+
+def _parse_number(text: str, where: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"tcfgui fk: {where}: expected a number, got {text!r}") from None
+    if not np.isfinite(value):
+        raise UsageError(f"tcfgui fk: {where}: expected a finite number, got {text!r}")
+    return value
+
+
+def _command_parser() -> _Parser:
+    parser = _Parser(prog="tcfgui", description="Robot tool-frame (TCP) calibration trainer.")
+    parser.add_argument("--version", action="version", version=f"tcfgui {__version__}")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser, required=True)
+
+    fk = sub.add_parser("fk", help="print T_base_flange for a joint vector as JSON")
+    fk.add_argument("--robot", required=True, help="built-in robot name or robot JSON file")
+    fk.add_argument("--joints", required=True, nargs=6, metavar="J", help="six joint values")
+    fk.add_argument("--deg", action="store_true", help="joint values are in degrees (else rad)")
+    fk.set_defaults(run=_cmd_fk)
+
+    methods = ["pivot", "paper", "robust"]
+    solve = sub.add_parser("solve", help="identify the tool from a pose-set file")
+    solve.add_argument("file", help="pose-set file (*.tcfposes.json)")
+    solve.add_argument("--method", choices=methods, default="pivot")
+    solve.add_argument("--json", action="store_true", help="print one JSON object")
+    solve.set_defaults(run=_cmd_solve)
+
+    export = sub.add_parser("export", help="print the identified tool in a controller's format")
+    export.add_argument("file", help="pose-set file (*.tcfposes.json)")
+    export.add_argument("--format", required=True, choices=["abb", "kuka", "fanuc", "ur", "staubli"])
+    export.add_argument("--method", choices=methods, default="pivot")
+    export.add_argument("--name", default="tool1", help="tool name in the exported program text")
+    export.set_defaults(run=_cmd_export)
+    return parser
+
+
+def _gui_parser() -> _Parser:
+    parser = _Parser(
+        prog="tcfgui",
+        description="Robot tool-frame (TCP) calibration trainer. Sub-commands: fk, solve, export "
+        "(tcfgui COMMAND --help).",
+    )
+    parser.add_argument("--version", action="version", version=f"tcfgui {__version__}")
+    parser.add_argument("file", nargs="?", help="pose-set file to open")
+    parser.add_argument("--screenshot", metavar="PNG", help="render the window to PNG and exit")
+    return parser
+
+
+def _run_gui(args: argparse.Namespace) -> int:
+    from tcfgui.ui.app import run_gui
+
+    return run_gui(args.file, screenshot=args.screenshot)
+
+
+SUBCOMMANDS = ("fk", "solve", "export")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the process exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    is_command = bool(argv) and argv[0] in SUBCOMMANDS
+    parser = _command_parser() if is_command else _gui_parser()
+    run: Callable[[argparse.Namespace], int]
+    try:
+        args = parser.parse_args(argv)
+        run = args.run if is_command else _run_gui
+        return run(args)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_INPUT
+    except DegeneratePoseSetError as err:
+        print(f"cannot determine the tool: {err}", file=sys.stderr)
+        return EXIT_DEGENERATE

@@ -1,0 +1,1 @@
+"""The simulated work cell (Qt-free): hidden tools, spike, error models, exercises."""
