@@ -14,7 +14,7 @@ FloatArray = NDArray[np.float64]
 
 
 def transform_from_rotation_translation(R: ArrayLike, p: ArrayLike) -> FloatArray:
-    """Build ``(..., 4, 4)`` transforms from rotations ``(..., 3, 3)`` and translations ``(..., 3)``."""
+    """Transforms ``(..., 4, 4)`` from rotations ``(..., 3, 3)`` and translations ``(..., 3)``."""
     R = np.asarray(R, dtype=float)
     p = np.asarray(p, dtype=float)
     shape = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
@@ -29,7 +29,8 @@ def invert_transform(T: ArrayLike) -> FloatArray:
     """Inverse of rigid transforms ``(..., 4, 4)``: ``T_b_a`` from ``T_a_b``."""
     T = np.asarray(T, dtype=float)
     R_t = np.swapaxes(T[..., :3, :3], -1, -2)
-    return transform_from_rotation_translation(R_t, -np.einsum("...ij,...j->...i", R_t, T[..., :3, 3]))
+    p_inv = -np.einsum("...ij,...j->...i", R_t, T[..., :3, 3])
+    return transform_from_rotation_translation(R_t, p_inv)
 
 
 def nearest_rotation(M: ArrayLike) -> FloatArray:
