@@ -1,0 +1,1 @@
+"""Speed and accuracy benchmarks; they print figures, they are not timed tests."""
