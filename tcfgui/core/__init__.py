@@ -29,7 +29,15 @@ _EXPORTS = {
     "export_tool": "tcfgui.core.exports",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "export_tool",
+    "load_poseset",
+    "load_robot",
+    "save_poseset",
+    "solve_orientation",
+    "solve_poseset",
+    "solve_position",
+]
 
 if TYPE_CHECKING:
     from tcfgui.core.exports import export_tool
