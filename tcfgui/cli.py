@@ -60,7 +60,10 @@ def _cmd_export(args: argparse.Namespace) -> int:
     from tcfgui.core.solve import solve_poseset
 
     solution = solve_poseset(load_poseset(args.file), method=args.method)
-    print(export_tool(solution.T_flange_tool, args.format, name=args.name))
+    text = export_tool(solution.T_flange_tool, args.format, name=args.name)
+    for warning in solution.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    print(text)
     return EXIT_OK
 
 
@@ -94,7 +97,9 @@ def _command_parser() -> _Parser:
 
     export = sub.add_parser("export", help="print the identified tool in a controller's format")
     export.add_argument("file", help="pose-set file (*.tcfposes.json)")
-    export.add_argument("--format", required=True, choices=["abb", "kuka", "fanuc", "ur", "staubli"])
+    export.add_argument(
+        "--format", required=True, choices=["abb", "kuka", "fanuc", "ur", "staubli"]
+    )
     export.add_argument("--method", choices=methods, default="pivot")
     export.add_argument("--name", default="tool1", help="tool name in the exported program text")
     export.set_defaults(run=_cmd_export)
@@ -133,8 +138,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         run = args.run if is_command else _run_gui
         return run(args)
     except InputError as err:
-        print(f"error: {err}", file=sys.stderr)
+        print(f"error: {_one_line(err)}", file=sys.stderr)
         return EXIT_INPUT
     except DegeneratePoseSetError as err:
         print(f"cannot determine the tool: {err}", file=sys.stderr)
         return EXIT_DEGENERATE
+
+
+def _one_line(err: Exception) -> str:
+    """The message of ``err`` on one line (exit code 2 promises one line on stderr)."""
+    return " ".join(str(err).split())
