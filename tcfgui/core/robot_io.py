@@ -1,0 +1,226 @@
+"""Robot files (DESIGN.md §4.1): load, validate and write DH tables.
+
+A robot document names its units (``length_unit`` mm|m, ``angle_unit`` deg|rad); it is
+converted to mm and rad on load. Every validation error is a :class:`RobotFileError` that
+names the file (or inline object), the joint (1-based, "joint 3") and the field, and says
+what was expected. Built-in robots live in ``resources/robots/NAME.json`` (name = file stem).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tcfgui.core.dh import CONVENTIONS, N_JOINTS, Joint, Robot
+from tcfgui.core.errors import RobotFileError
+from tcfgui.core.fileio import check_finite_number, read_json_file
+from tcfgui.core.transforms import orthonormality_error
+from tcfgui.paths import resource_path
+
+LENGTH_UNITS = {"mm": 1.0, "m": 1000.0}
+ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
+VENDORS = ("abb", "kuka", "fanuc", "ur", "staubli", "unimation")
+JOINT_FIELDS = ("alpha", "a", "d", "offset", "sign", "min", "max")
+#: Joint limits used when a joint gives none (rad).
+DEFAULT_LIMIT = math.pi
+#: Largest deviation from orthonormality accepted for the rotation part of base/flange.
+RIGID_TOLERANCE = 1e-6
+
+
+def builtin_robot_names() -> list[str]:
+    """Names of the robots shipped in ``resources/robots`` (sorted)."""
+    return sorted(p.stem for p in resource_path("robots").glob("*.json"))
+
+
+def load_robot(name_or_path: str | os.PathLike) -> Robot:
+    """Load a built-in robot by name, or a robot JSON file by path.
+
+    A string without a folder separator or ``.json`` suffix is a built-in name.
+
+    Raises
+    ------
+    RobotFileError
+        Unknown name (the message lists the built-in names), unreadable file or invalid content.
+    """
+    text = os.fspath(name_or_path)
+    if isinstance(name_or_path, str) and not _looks_like_path(text):
+        path = resource_path("robots", f"{text}.json")
+        if not path.is_file():
+            names = ", ".join(builtin_robot_names())
+            raise RobotFileError(
+                f"unknown robot {text!r}: built-in robots are {names} "
+                "(or give the path of a robot JSON file)"
+            )
+    else:
+        path = Path(text)
+    return robot_from_dict(read_json_file(path, RobotFileError), str(path))
+
+
+def robot_from_dict(doc: Any, where: str) -> Robot:
+    """Build a :class:`Robot` from a robot document, validating every field.
+
+    Parameters
+    ----------
+    doc
+        The parsed JSON object (DESIGN.md §4.1).
+    where
+        What to name in error messages: the file path, or e.g. ``"poses.json: robot"``.
+    """
+    if not isinstance(doc, dict):
+        raise RobotFileError(f"{where}: expected a robot object {{...}}, got {_kind(doc)}")
+    name = _text(doc, "name", where, required=True)
+    convention = _choice(doc, "convention", CONVENTIONS, where)
+    length_scale = LENGTH_UNITS[_choice(doc, "length_unit", tuple(LENGTH_UNITS), where)]
+    angle_scale = ANGLE_UNITS[_choice(doc, "angle_unit", tuple(ANGLE_UNITS), where)]
+    vendor = _text(doc, "vendor", where)
+    if vendor and vendor not in VENDORS:
+        raise RobotFileError(
+            f"{where}: vendor: expected one of {', '.join(VENDORS)} (or no vendor), got {vendor!r}"
+        )
+    rows = doc.get("joints")
+    if not isinstance(rows, list) or len(rows) != N_JOINTS:
+        got = f"{len(rows)} entries" if isinstance(rows, list) else _kind(rows)
+        raise RobotFileError(f"{where}: joints: expected a list of {N_JOINTS} joints, got {got}")
+    joints = tuple(
+        _joint(row, f"{where}: joint {i + 1}", length_scale, angle_scale)
+        for i, row in enumerate(rows)
+    )
+    return Robot(
+        name=name,
+        title=_text(doc, "title", where) or name,
+        convention=convention,
+        joints=joints,
+        base=_transform(doc.get("base"), f"{where}: base", length_scale),
+        flange=_transform(doc.get("flange"), f"{where}: flange", length_scale),
+        source=_text(doc, "source", where),
+        vendor=vendor,
+    )
+
+
+def robot_to_dict(robot: Robot) -> dict:
+    """The robot as a document (degrees and mm) that :func:`robot_from_dict` reads back."""
+    joints = []
+    for j in robot.joints:
+        row = {"alpha": math.degrees(j.alpha), "a": j.a, "d": j.d, "offset": math.degrees(j.offset)}
+        if j.sign != 1.0:
+            row["sign"] = int(j.sign)
+        row["min"], row["max"] = math.degrees(j.q_min), math.degrees(j.q_max)
+        joints.append(row)
+    doc = {"name": robot.name, "title": robot.title}
+    if robot.vendor:
+        doc["vendor"] = robot.vendor
+    doc.update(
+        convention=robot.convention,
+        length_unit="mm",
+        angle_unit="deg",
+        joints=joints,
+        base=None if robot.base is None else robot.base.tolist(),
+        flange=None if robot.flange is None else robot.flange.tolist(),
+        source=robot.source,
+    )
+    return doc
+
+
+def _joint(row: Any, where: str, length_scale: float, angle_scale: float) -> Joint:
+    if not isinstance(row, dict):
+        raise RobotFileError(f"{where}: expected an object with alpha, a, d, got {_kind(row)}")
+    unknown = sorted(set(row) - set(JOINT_FIELDS))
+    if unknown:
+        raise RobotFileError(
+            f"{where}: unknown field {unknown[0]!r} (expected {', '.join(JOINT_FIELDS)})"
+        )
+    for key in ("alpha", "a", "d"):
+        if key not in row:
+            raise RobotFileError(f"{where}: {key}: missing (every joint needs alpha, a and d)")
+
+    def number(key: str, default: float, scale: float) -> float:
+        if key not in row:
+            return default
+        return check_finite_number(row[key], f"{where}: {key}", RobotFileError) * scale
+
+    sign = number("sign", 1.0, 1.0)
+    if sign not in (1.0, -1.0):
+        raise RobotFileError(f"{where}: sign: expected 1 or -1, got {row['sign']!r}")
+    q_min = number("min", -DEFAULT_LIMIT, angle_scale)
+    q_max = number("max", DEFAULT_LIMIT, angle_scale)
+    if not q_min < q_max:
+        raise RobotFileError(
+            f"{where}: min must be smaller than max, got min {row.get('min')!r} and "
+            f"max {row.get('max')!r}"
+        )
+    return Joint(
+        alpha=number("alpha", 0.0, angle_scale),
+        a=number("a", 0.0, length_scale),
+        d=number("d", 0.0, length_scale),
+        offset=number("offset", 0.0, angle_scale),
+        sign=sign,
+        q_min=q_min,
+        q_max=q_max,
+    )
+
+
+def _transform(value: Any, where: str, length_scale: float) -> np.ndarray | None:
+    if value is None:
+        return None
+    expected = "null or a 4x4 rigid transform (4 rows of 4 numbers)"
+    if not (isinstance(value, list) and len(value) == 4):
+        raise RobotFileError(f"{where}: expected {expected}, got {_kind(value)}")
+    T = np.empty((4, 4))
+    for i, row in enumerate(value):
+        if not (isinstance(row, list) and len(row) == 4):
+            raise RobotFileError(f"{where}: row {i + 1}: expected 4 numbers, got {_kind(row)}")
+        for k, entry in enumerate(row):
+            T[i, k] = check_finite_number(
+                entry, f"{where}: row {i + 1} column {k + 1}", RobotFileError
+            )
+    if not np.array_equal(T[3], [0.0, 0.0, 0.0, 1.0]):
+        raise RobotFileError(f"{where}: row 4: expected [0, 0, 0, 1], got {value[3]!r}")
+    R = T[:3, :3]
+    if orthonormality_error(R) > RIGID_TOLERANCE or np.linalg.det(R) < 0:
+        raise RobotFileError(
+            f"{where}: the upper-left 3x3 block must be a rotation (orthonormal, determinant +1)"
+        )
+    T[:3, 3] *= length_scale
+    return T
+
+
+def _text(doc: dict, key: str, where: str, required: bool = False) -> str:
+    if key not in doc or doc[key] is None:
+        if required:
+            raise RobotFileError(f"{where}: {key}: missing (expected a text)")
+        return ""
+    value = doc[key]
+    if not isinstance(value, str) or (required and not value.strip()):
+        raise RobotFileError(f"{where}: {key}: expected a non-empty text, got {_kind(value)}")
+    return value
+
+
+def _choice(doc: dict, key: str, options: tuple[str, ...], where: str) -> str:
+    expected = " or ".join(repr(o) for o in options)
+    if key not in doc:
+        raise RobotFileError(f"{where}: {key}: missing (expected {expected})")
+    if doc[key] not in options:
+        raise RobotFileError(f"{where}: {key}: expected {expected}, got {_kind(doc[key])}")
+    return doc[key]
+
+
+def _looks_like_path(text: str) -> bool:
+    return text.endswith(".json") or "/" in text or os.sep in text
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, str):
+        return repr(value)
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return "an object" if isinstance(value, dict) else type(value).__name__
