@@ -223,6 +223,37 @@ def tool_mesh(
     return vertices, faces
 
 
+def triad_mesh(length: float = 1.0, radius: float = 0.03, sides: int = 12):
+    """Three closed arrows along the x, y and z axes from the origin (a triad with thickness).
+
+    Parameters
+    ----------
+    length : float
+        Arrow length (mm); the cone head takes a fifth of it.
+    radius : float
+        Shaft radius (mm); the head is 2.2 times wider.
+    sides : int
+        Facets around each arrow.
+
+    Returns
+    -------
+    vertices : ndarray, shape (V, 3)
+    faces : ndarray, shape (F, 3)
+    axis_index : ndarray, shape (V,)
+        0, 1 or 2: which axis each vertex belongs to (for x/y/z colours).
+    """
+    head = 0.2 * length
+    meshes = []
+    for axis in np.eye(3):
+        shaft = cylinder_mesh(np.zeros(3), (length - head) * axis, radius, sides)
+        meshes.append(
+            concatenate_meshes([shaft, cone_mesh(length * axis, head, 2.2 * radius, axis, sides)])
+        )
+    vertices, faces = concatenate_meshes(meshes)
+    axis_index = np.repeat(np.arange(3), [len(v) for v, _ in meshes])
+    return vertices, faces, axis_index
+
+
 def robot_link_segments(frames: ArrayLike, convention: str = "standard") -> FloatArray:
     """Line segments (..., 13, 2, 3) mm that draw a robot from its link frames.
 
@@ -277,8 +308,10 @@ def triad(T: ArrayLike, length: float) -> FloatArray:
     return np.stack(np.broadcast_arrays(origin, tips), axis=-2)
 
 
-def segment_transforms(segments: ArrayLike, radius: float) -> FloatArray:
+def segment_transforms(segments: ArrayLike, radius: ArrayLike) -> FloatArray:
     """Transforms (M, 4, 4) that map the unit cylinder onto each segment (M, 2, 3) mm.
+
+    ``radius`` (mm) is one value or one per segment (M,).
 
     The unit cylinder is ``cylinder_mesh((0, 0, 0), (0, 0, 1), 1.0)``: radius 1, from z = 0 to
     z = 1. The transform scales it to ``radius`` and the segment's length and turns its axis
@@ -287,7 +320,8 @@ def segment_transforms(segments: ArrayLike, radius: float) -> FloatArray:
     segments = np.asarray(segments, dtype=float)
     start, axis = segments[:, 0], segments[:, 1] - segments[:, 0]
     frame = perpendicular_frames(axis)
-    scaled = np.concatenate([radius * frame[:, :, :2], axis[:, :, None]], axis=2)
+    radius = np.broadcast_to(np.asarray(radius, dtype=float), (len(segments),))
+    scaled = np.concatenate([radius[:, None, None] * frame[:, :, :2], axis[:, :, None]], axis=2)
     unit_frame = perpendicular_frames([0.0, 0.0, 1.0])
     T = np.zeros((len(segments), 4, 4))
     T[:, :3, :3] = scaled @ unit_frame.T
