@@ -8,6 +8,10 @@ cannot render. So the probe first looks at the platform name, then creates a
 ``GL_VERSION`` and ``GL_RENDERER``. It never creates a widget, so it prints no
 Qt warning where GL is missing.
 
+Call :func:`enable_shared_contexts` before creating the application: pyqtgraph compiles
+its shader programs once per process, so a second 3D view (a new window, the next GUI test)
+can only reuse them when all OpenGL contexts share resources.
+
 The probe needs a running ``QGuiApplication`` (a ``QApplication`` is one); it
 does not create one, because the application owns that choice. The answer is
 cached for the process. ``TCFGUI_NO_OPENGL=1`` forces "no OpenGL" (for remote
@@ -19,6 +23,7 @@ from __future__ import annotations
 import os
 from functools import cache
 
+from PySide6.QtCore import QCoreApplication, Qt
 from PySide6.QtGui import QGuiApplication, QOffscreenSurface, QOpenGLContext
 
 #: Qt platforms that never provide OpenGL widgets.
@@ -26,6 +31,26 @@ NO_GL_PLATFORMS = frozenset({"offscreen", "minimal", "vnc"})
 
 #: OpenGL version the pyqtgraph items need (``GLViewWidget.initializeGL`` raises below it).
 MIN_GL_VERSION = (2, 1)
+
+
+def enable_shared_contexts() -> None:
+    """Make every OpenGL context share resources (``Qt.AA_ShareOpenGLContexts``).
+
+    Must run before the ``QApplication`` is created; with an application already running it
+    only checks that sharing is on.
+
+    Raises
+    ------
+    RuntimeError
+        When an application exists that was created without context sharing.
+    """
+    attribute = Qt.ApplicationAttribute.AA_ShareOpenGLContexts
+    if QCoreApplication.instance() is None:
+        QCoreApplication.setAttribute(attribute)
+    elif not QCoreApplication.testAttribute(attribute):
+        raise RuntimeError(
+            "enable_shared_contexts() must be called before the QApplication is created"
+        )
 
 
 @cache
