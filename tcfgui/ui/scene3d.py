@@ -145,7 +145,8 @@ class _GLItems:
         self.pedestal = self._mesh(unit, JOINT_COLOR)
         self.links = [self._mesh(unit, LINK_COLOR) for _ in range(scene.LINK_SEGMENT_COUNT)]
         self.joints = [self._mesh(unit, JOINT_COLOR) for _ in range(6)]
-        self.flange = self._mesh(unit, FLANGE_COLOR)
+        disc = scene.cylinder_mesh([0, 0, -FLANGE_THICKNESS_MM], [0, 0, 0], 1.0, 24)
+        self.flange = self._mesh(gl.MeshData(*disc), FLANGE_COLOR)
         self.tool = self._mesh(None, TOOL_COLOR)
         self.spike = self._mesh(None, SPIKE_COLOR)
         self.base_triad = self._triad()
@@ -318,8 +319,6 @@ class Scene3D(QWidget):
         low, high = LINK_RADIUS_RANGE_MM
         self._link_radius = float(np.clip(LINK_RADIUS_FRACTION * self._reach, low, high))
         if self._items is not None:
-            flange = scene.cylinder_mesh([0, 0, -FLANGE_THICKNESS_MM], [0, 0, 0], 1.0, 24)
-            self._items.set_mesh(self._items.flange, flange)
             self._items.set_floor(max(2000.0, 200.0 * np.ceil(2.4 * self._reach / 200.0)))
         self.set_joint_frames(frames)
         self._update_base()
