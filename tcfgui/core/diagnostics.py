@@ -1,0 +1,445 @@
+"""Pose-diversity checks: can these poses determine the tool, and how well?
+
+Every solver calls one check before solving. A check raises
+:class:`~tcfgui.core.errors.InputError` for malformed input and
+:class:`~tcfgui.core.errors.DegeneratePoseSetError` (with a ``reason`` tag and the
+figures in ``details``) for poses that cannot determine the tool; otherwise it
+returns the quality figures and plain-words warnings.
+
+Position (touches of one fixed point, ``R_i p + e_i = X``). Eliminating the
+reference point ``X`` leaves the normal matrix of the TCP offset ``p``,
+the Schur complement ``S = N I - (sum R_i)^T (sum R_i) / N = N (I - Rm^T Rm)``
+with ``Rm`` the mean rotation matrix. Its eigenvalue ``lambda_k`` is the
+information about ``p`` along the eigenvector ``v_k`` (flange frame):
+
+* the *tilt* across ``v_k`` is ``2 asin(sqrt(lambda_k / N))``; for two poses
+  turned by an angle ``theta`` about an axis it is ``theta`` for every direction
+  perpendicular to that axis and 0 along it, so a small tilt means the poses
+  (nearly) all rotate about ``v_k``;
+* the *noise amplification* ``1 / sqrt(lambda_min)`` is the standard deviation
+  of the TCP along the weakest direction per millimetre of touch noise (pivot
+  method, all N poses).
+
+Thresholds (chosen for hand-jogged touches of about 0.1-0.5 mm):
+
+* at least :data:`MIN_TOUCHES` touches;
+* the largest angle between two touch orientations at least
+  :data:`MIN_SPREAD_RAD` (20°): below that the TCP error is more than about
+  three times the touch error in the best direction. The seed paper's Table 2
+  (6.8°) is refused here;
+* the smallest tilt at least :data:`MIN_TILT_RAD` (10°), else the rotations
+  share one axis (``single-rotation-axis``);
+* a noise amplification above :data:`MAX_NOISE_AMPLIFICATION` (3) is a warning.
+
+Orientation (three poses at one flange orientation, the tip moved along the
+tool's +x and then +z): the flange orientations may differ by at most
+:data:`MAX_FLANGE_MISMATCH_RAD` (0.5°), each move must be at least
+:data:`MIN_MOVE_MM` (10 mm) long, and the two moves must be at least
+:data:`MIN_MOVE_ANGLE_RAD` (45°) from parallel; more than
+:data:`WARN_NON_ORTHOGONALITY_RAD` (1°) from perpendicular is a warning.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tcfgui.core.errors import DegeneratePoseSetError, InputError
+from tcfgui.core.transforms import nearest_rotation, rotation_angle_between
+
+FloatArray = NDArray[np.float64]
+
+#: Fewest touches of the reference point the position solve accepts.
+MIN_TOUCHES = 4
+#: Smallest accepted largest angle between two touch orientations (rad).
+MIN_SPREAD_RAD = np.radians(20.0)
+#: Smallest accepted tilt across any TCP direction (rad), see the module docstring.
+MIN_TILT_RAD = np.radians(10.0)
+#: Noise amplification above which a warning is given.
+MAX_NOISE_AMPLIFICATION = 3.0
+#: Largest accepted orientation difference between the three orientation poses (rad).
+MAX_FLANGE_MISMATCH_RAD = np.radians(0.5)
+#: Shortest accepted move along a tool axis (mm).
+MIN_MOVE_MM = 10.0
+#: Smallest accepted angle between the X and Z moves and parallel (rad).
+MIN_MOVE_ANGLE_RAD = np.radians(45.0)
+#: Non-orthogonality of the X and Z moves above which a warning is given (rad).
+WARN_NON_ORTHOGONALITY_RAD = np.radians(1.0)
+#: Largest orthonormality error accepted in the rotation part of a flange pose.
+ROTATION_TOLERANCE = 1e-5
+#: Above this many poses the largest pairwise angle is estimated (see `orientation_spread`).
+EXACT_SPREAD_MAX_POSES = 2000
+
+_AXIS_NAMES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class PositionDiversity:
+    """How well a set of touch orientations determines the TCP offset.
+
+    Attributes
+    ----------
+    max_angle_rad : float
+        Largest angle between two touch orientations (rad).
+    max_angle_poses : tuple of int
+        0-based indices of the two poses that make ``max_angle_rad``.
+    tilt_rad : ndarray, shape (3,)
+        Tilt across each principal direction (rad), ascending.
+    directions_flange : ndarray, shape (3, 3)
+        Principal directions (columns, unit, flange frame), matching ``tilt_rad``.
+    noise_amplification : float
+        TCP standard deviation along the weakest direction per mm of touch noise.
+    warnings : tuple of str
+        Plain-words quality warnings.
+    """
+
+    max_angle_rad: float
+    max_angle_poses: tuple[int, int]
+    tilt_rad: FloatArray
+    directions_flange: FloatArray
+    noise_amplification: float
+    warnings: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class OrientationMoves:
+    """The measured tool-axis moves of the orientation poses.
+
+    Attributes
+    ----------
+    x_move_mm : ndarray, shape (3,), or None
+        ``c_x - c_origin`` in base (mm); None for the Z-only method.
+    z_move_mm : ndarray, shape (3,)
+        ``c_z - c_x`` (or ``c_z - c_origin`` without an X pose) in base (mm).
+    R_base_flange : ndarray, shape (3, 3)
+        The flange orientation of each pose, averaged.
+    flange_mismatch_rad : float
+        Largest rotation angle between the flange orientations of the poses (rad).
+    non_orthogonality_rad : float
+        ``|90° - angle(X move, Z move)|`` (rad); 0 without an X pose.
+    warnings : tuple of str
+        Plain-words quality warnings.
+    """
+
+    x_move_mm: FloatArray | None
+    z_move_mm: FloatArray
+    R_base_flange: FloatArray
+    flange_mismatch_rad: float
+    non_orthogonality_rad: float
+    warnings: tuple[str, ...]
+
+
+def check_flange_poses(T_base_flange_all: ArrayLike, name: str = "T_base_flange_all") -> FloatArray:
+    """Validate a stack of flange poses and return it as float64.
+
+    Parameters
+    ----------
+    T_base_flange_all : array_like, shape (N, 4, 4)
+        Flange poses in base (mm).
+    name : str
+        How the caller calls the argument, for messages.
+
+    Returns
+    -------
+    ndarray, shape (N, 4, 4)
+
+    Raises
+    ------
+    InputError
+        Wrong shape, a non-finite entry or a rotation part that is not a rotation;
+        the message names the pose (1-based).
+    """
+    try:
+        T = np.asarray(T_base_flange_all, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError(f"{name}: expected numbers in an (N, 4, 4) array ({err})") from err
+    if T.ndim != 3 or T.shape[1:] != (4, 4):
+        raise InputError(f"{name}: expected shape (N, 4, 4), got {T.shape}")
+    problem = _pose_problem(T)
+    if problem is not None:
+        raise InputError(f"{name}: pose {problem[0] + 1} {problem[1]}")
+    return T
+
+
+def check_position_poses(T_base_flange_all: ArrayLike) -> PositionDiversity:
+    """Check that touch poses can determine the TCP offset; return quality figures.
+
+    Parameters
+    ----------
+    T_base_flange_all : array_like, shape (N, 4, 4)
+        Flange poses in base (mm) of touches of one fixed point.
+
+    Returns
+    -------
+    PositionDiversity
+
+    Raises
+    ------
+    InputError
+        Malformed poses (see :func:`check_flange_poses`).
+    DegeneratePoseSetError
+        ``too-few-poses``, ``orientations-too-similar`` or ``single-rotation-axis``.
+    """
+    T = check_flange_poses(T_base_flange_all)
+    n = len(T)
+    if n < MIN_TOUCHES:
+        raise DegeneratePoseSetError(
+            f"{MIN_TOUCHES} touches of the reference point are needed to find the TCP, got {n}: "
+            f"capture {MIN_TOUCHES - n} more from clearly different tool orientations",
+            reason="too-few-poses",
+            details={"n_poses": n, "minimum": MIN_TOUCHES},
+        )
+    R = T[:, :3, :3]
+    max_angle, pair = orientation_spread(R)
+    if max_angle < MIN_SPREAD_RAD:
+        raise DegeneratePoseSetError(
+            f"the touch orientations differ by at most {np.degrees(max_angle):.1f}° "
+            f"(poses {pair[0] + 1} and {pair[1] + 1}); at least {np.degrees(MIN_SPREAD_RAD):.0f}° "
+            "is needed: tilt the tool more between touches",
+            reason="orientations-too-similar",
+            details={
+                "max_angle_deg": float(np.degrees(max_angle)),
+                "minimum_deg": float(np.degrees(MIN_SPREAD_RAD)),
+                "poses": pair,
+            },
+        )
+    lam, V = tcp_information(R)
+    tilt = 2.0 * np.arcsin(np.sqrt(np.clip(lam / n, 0.0, 1.0)))
+    weak = V[:, 0]
+    if tilt[0] < MIN_TILT_RAD:
+        about = _perpendicular_axis(weak)
+        raise DegeneratePoseSetError(
+            f"the touches rotate the tool about one axis only, so the TCP is not determined "
+            f"along {describe_direction(weak)} (the poses tilt across it by only "
+            f"{np.degrees(tilt[0]):.1f}°, at least {np.degrees(MIN_TILT_RAD):.0f}° is needed): "
+            f"add touches with the tool tilted about the flange {_AXIS_NAMES[about]} axis",
+            reason="single-rotation-axis",
+            details={
+                "direction_flange": weak.tolist(),
+                "tilt_deg": float(np.degrees(tilt[0])),
+                "minimum_deg": float(np.degrees(MIN_TILT_RAD)),
+                "tilt_about_flange_axis": _AXIS_NAMES[about],
+            },
+        )
+    amplification = float(1.0 / np.sqrt(lam[0]))
+    warnings = []
+    if amplification > MAX_NOISE_AMPLIFICATION:
+        warnings.append(
+            f"the TCP is weakly determined along {describe_direction(weak)}: a touch error of "
+            f"0.1 mm can move it by about {0.1 * amplification:.2f} mm (noise amplification "
+            f"{amplification:.1f}, at most {MAX_NOISE_AMPLIFICATION:.0f} is good): add touches "
+            f"tilted about the flange {_AXIS_NAMES[_perpendicular_axis(weak)]} axis"
+        )
+    return PositionDiversity(
+        max_angle_rad=float(max_angle),
+        max_angle_poses=pair,
+        tilt_rad=tilt,
+        directions_flange=V,
+        noise_amplification=amplification,
+        warnings=tuple(warnings),
+    )
+
+
+def check_orientation_poses(
+    T_origin: ArrayLike,
+    T_x: ArrayLike | None,
+    T_z: ArrayLike,
+    p_flange_tcp: ArrayLike,
+) -> OrientationMoves:
+    """Check the orientation poses and return the measured tool-axis moves.
+
+    Parameters
+    ----------
+    T_origin, T_x, T_z : array_like, shape (4, 4)
+        Flange poses in base (mm) of the roles ``orient-origin``, ``orient-x``
+        (None for the Z-only method) and ``orient-z``.
+    p_flange_tcp : array_like, shape (3,)
+        The TCP offset in the flange frame (mm), from the position solve.
+
+    Returns
+    -------
+    OrientationMoves
+
+    Raises
+    ------
+    InputError
+        Malformed poses or TCP offset.
+    DegeneratePoseSetError
+        ``orientation-poses``: the flange orientation changed, a move is too
+        short, or the X and Z moves are nearly parallel.
+    """
+    roles = {"orient-origin": T_origin, "orient-x": T_x, "orient-z": T_z}
+    if T_x is None:
+        del roles["orient-x"]
+    names = tuple(roles)
+    T = np.stack([_check_one_pose(Ti, role) for role, Ti in roles.items()])
+    p = _check_vector(p_flange_tcp, "p_flange_tcp")
+    tips = T[:, :3, :3] @ p + T[:, :3, 3]
+    mismatch, worst = _flange_mismatch(T[:, :3, :3])
+    if mismatch > MAX_FLANGE_MISMATCH_RAD:
+        raise DegeneratePoseSetError(
+            f"the orientation poses must keep one flange orientation, but {names[worst[1]]} is "
+            f"turned {np.degrees(mismatch):.2f}° from {names[worst[0]]} (at most "
+            f"{np.degrees(MAX_FLANGE_MISMATCH_RAD):.1f}°): jog linear only, do not reorient",
+            reason="orientation-poses",
+            details={"flange_mismatch_deg": float(np.degrees(mismatch)), "poses": worst},
+        )
+    moves = np.diff(tips, axis=0)
+    axes = ("x", "z") if T_x is not None else ("z",)
+    for move, axis in zip(moves, axes, strict=True):
+        length = float(np.linalg.norm(move))
+        if length < MIN_MOVE_MM:
+            raise DegeneratePoseSetError(
+                f"the move along the tool's +{axis} axis is only {length:.1f} mm; move at least "
+                f"{MIN_MOVE_MM:.0f} mm so the axis direction is well defined",
+                reason="orientation-poses",
+                details={"axis": axis, "length_mm": length, "minimum_mm": MIN_MOVE_MM},
+            )
+    non_orthogonality, warnings = 0.0, []
+    if T_x is not None:
+        non_orthogonality = _check_move_angle(moves[0], moves[1], warnings)
+    return OrientationMoves(
+        x_move_mm=moves[0] if T_x is not None else None,
+        z_move_mm=moves[-1],
+        R_base_flange=nearest_rotation(T[:, :3, :3].mean(axis=0)),
+        flange_mismatch_rad=float(mismatch),
+        non_orthogonality_rad=non_orthogonality,
+        warnings=tuple(warnings),
+    )
+
+
+def orientation_spread(R_base_flange_all: FloatArray) -> tuple[float, tuple[int, int]]:
+    """Largest angle between two orientations (rad) and the 0-based pair making it.
+
+    Exact up to :data:`EXACT_SPREAD_MAX_POSES` poses. Beyond that a double sweep
+    (the pose farthest from pose 1, then the pose farthest from that one) gives a
+    value of at least half the true largest angle, at linear cost.
+    """
+    R = np.asarray(R_base_flange_all, dtype=float)
+    n = len(R)
+    flat = R.reshape(n, 9)  # trace(R_iᵀ R_j) = flat_i · flat_j; it falls as the angle grows
+    if n <= EXACT_SPREAD_MAX_POSES:
+        i, j = np.unravel_index(np.argmin(flat @ flat.T), (n, n))
+    else:
+        i = int(np.argmin(flat @ flat[0]))
+        j = int(np.argmin(flat @ flat[i]))
+    i, j = sorted((int(i), int(j)))
+    return float(rotation_angle_between(R[i], R[j])), (i, j)
+
+
+def tcp_information(R_base_flange_all: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Eigenvalues (ascending) and eigenvectors (columns, flange frame) of ``N (I - Rm^T Rm)``.
+
+    This is the normal matrix of the TCP offset once the reference point is
+    eliminated (module docstring); units mm^0 (information per mm² of noise).
+    """
+    R = np.asarray(R_base_flange_all, dtype=float)
+    Rm = (np.ones(len(R)) @ R.reshape(len(R), 9)).reshape(3, 3) / len(R)
+    lam, V = np.linalg.eigh(len(R) * (np.eye(3) - Rm.T @ Rm))
+    return np.clip(lam, 0.0, None), V
+
+
+def describe_direction(v: ArrayLike) -> str:
+    """Plain words for a unit direction in the flange frame: ``flange z (0.00, 0.02, 1.00)``."""
+    v = np.asarray(v, dtype=float)
+    k = int(np.argmax(np.abs(v)))
+    v = v if v[k] >= 0 else -v
+    text = "(" + ", ".join(f"{c:.2f}" for c in v + 0.0) + ")"
+    if v[k] > np.cos(np.radians(25.0)):
+        return f"flange {_AXIS_NAMES[k]} {text}"
+    return f"the flange direction {text}"
+
+
+def _perpendicular_axis(v: FloatArray) -> int:
+    """Index of the flange axis most nearly perpendicular to ``v``."""
+    return int(np.argmin(np.abs(v)))
+
+
+def _check_move_angle(x_move: FloatArray, z_move: FloatArray, warnings: list[str]) -> float:
+    cos = np.dot(x_move, z_move) / (np.linalg.norm(x_move) * np.linalg.norm(z_move))
+    angle = float(np.arccos(np.clip(cos, -1.0, 1.0)))
+    from_parallel = min(angle, np.pi - angle)
+    if from_parallel < MIN_MOVE_ANGLE_RAD:
+        raise DegeneratePoseSetError(
+            f"the X and Z moves are {np.degrees(angle):.1f}° apart; they must be at right angles "
+            "(jog first along the tool's +x, then along its +z)",
+            reason="orientation-poses",
+            details={"angle_deg": float(np.degrees(angle))},
+        )
+    non_orthogonality = abs(0.5 * np.pi - angle)
+    if non_orthogonality > WARN_NON_ORTHOGONALITY_RAD:
+        warnings.append(
+            f"the X and Z moves are {np.degrees(non_orthogonality):.1f}° from perpendicular "
+            f"(a careful jog gives less than {np.degrees(WARN_NON_ORTHOGONALITY_RAD):.0f}°)"
+        )
+    return non_orthogonality
+
+
+def _flange_mismatch(R: FloatArray) -> tuple[float, tuple[int, int]]:
+    i, j = np.triu_indices(len(R), k=1)
+    angles = rotation_angle_between(R[i], R[j])
+    k = int(np.argmax(angles))
+    return float(angles[k]), (int(i[k]), int(j[k]))
+
+
+def _check_one_pose(T: ArrayLike | None, role: str) -> FloatArray:
+    try:
+        T = None if T is None else np.asarray(T, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError(f"{role} pose: expected a 4x4 flange pose of numbers ({err})") from err
+    if T is None or T.shape != (4, 4):
+        raise InputError(f"{role} pose: expected a 4x4 flange pose, got {_shape(T)}")
+    problem = _pose_problem(T[None])
+    if problem is not None:
+        raise InputError(f"{role} pose {problem[1]}")
+    return T
+
+
+def _shape(T: FloatArray | None) -> str:
+    return "nothing" if T is None else f"shape {T.shape}"
+
+
+def _pose_problem(T: FloatArray) -> tuple[int, str] | None:
+    """The first pose of ``T`` (n, 4, 4) that is not finite or not rigid, and why."""
+    # Entry by entry as length-n vectors: for 10^5 poses this is about ten times
+    # faster than batched 3x3 products (transforms.orthonormality_error, np.linalg.det).
+    entries = np.ascontiguousarray(T.reshape(len(T), 16).T)
+    finite = np.isfinite(entries).all(axis=0)
+    if not finite.all():
+        return _first(~finite), "has a non-finite entry"
+    cols = [[entries[4 * i + j] for i in range(3)] for j in range(3)]  # cols[j][i] = R[:, i, j]
+    error = np.zeros(len(T))
+    for j in range(3):
+        for k in range(j, 3):
+            gram = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
+            error = np.maximum(error, np.abs(gram - (1.0 if j == k else 0.0)))
+    a, b, c = cols
+    det = (
+        a[0] * (b[1] * c[2] - b[2] * c[1])
+        + a[1] * (b[2] * c[0] - b[0] * c[2])
+        + a[2] * (b[0] * c[1] - b[1] * c[0])
+    )
+    bad = (error > ROTATION_TOLERANCE) | (det < 0)
+    if bad.any():
+        i = _first(bad)
+        return i, (
+            f"is not a rigid pose: its 3x3 rotation part has orthonormality error "
+            f"{error[i]:.2g} and determinant {det[i]:.3f} (expected a rotation)"
+        )
+    return None
+
+
+def _first(mask: NDArray[np.bool_]) -> int:
+    return int(np.flatnonzero(mask)[0])
+
+
+def _check_vector(v: ArrayLike, name: str) -> FloatArray:
+    try:
+        v = np.asarray(v, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError(f"{name}: expected 3 numbers (mm) ({err})") from err
+    if v.shape != (3,) or not np.isfinite(v).all():
+        raise InputError(f"{name}: expected 3 finite numbers (mm), got {v.tolist()}")
+    return v

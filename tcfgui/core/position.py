@@ -1,0 +1,440 @@
+"""TCP position from touches of one fixed reference point.
+
+Every touch ``i`` gives a flange pose ``T_base_flange = [R_i, e_i]`` with the tool
+tip at the fixed point ``X`` (base): ``R_i p + e_i = X``, with ``p = p_flange_tcp``.
+
+Methods
+-------
+``pivot`` (default)
+    ``p`` and ``X`` together, ``[R_i  -I] [p; X] = -e_i`` for all N poses. For a
+    given ``p`` the best ``X`` is the mean tip ``Rm p + em`` (``Rm``, ``em``: mean
+    rotation matrix and mean flange position), which leaves the centred 3N x 3
+    system ``(R_i - Rm) p = -(e_i - em)``, solved by least squares (QR). With
+    isotropic touch noise this is the maximum-likelihood estimate; its covariance
+    is ``s² (AᵀA)⁻¹`` (p-block), ``s² = sum |r_i|² / (3N - 6)``.
+``paper``
+    The seed paper's eqs. 8-12: differences to pose 1, ``(R_i - R_1) p = e_1 - e_i``
+    (i = 2..N), least squares; ``X`` is then the mean tip. Its covariance uses its
+    own system, ``s² (DᵀD)⁻¹`` with ``s² = |D p - d|² / (3(N - 1) - 3)``. It reuses
+    pose 1's noise in every row and loses accuracy against ``pivot`` as N grows.
+``robust``
+    Tolerates blundered touches (captured before the tip reached the point):
+    least median of squares over pivot fits of three-pose subsets (all subsets up
+    to :data:`EXHAUSTIVE_MAX_POSES` poses, else :data:`RANDOM_SUBSETS` seeded
+    random ones), then pivot refits on the poses whose residual is within
+    :data:`INLIER_SIGMAS` noise standard deviations (at least
+    :data:`INLIER_MIN_THRESHOLD_MM`), repeated until the set is stable. At least
+    :data:`~tcfgui.core.diagnostics.MIN_TOUCHES` poses and more than half are kept.
+
+Quality figures (all methods): per-pose residuals ``|R_i p + e_i - X|``, their
+mean, RMS and max (over the poses used), the standard deviation of each TCP
+component, the condition number and smallest singular value of the 3-column
+system the method solves for ``p`` (centred for ``pivot``/``robust``,
+differences for ``paper``; ``1 / smallest singular value`` is the TCP error per
+mm of touch noise in the weakest direction), and the leave-one-out TCP shift of
+each pose, in closed form: removing the 3-row block ``i`` of a least-squares
+system ``A θ ≈ b`` with residual ``r_i = A_i θ - b_i`` gives
+``θ_(-i) = θ + G⁻¹ A_iᵀ (I - A_i G⁻¹ A_iᵀ)⁻¹ r_i``, ``G = AᵀA``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tcfgui.core.diagnostics import MIN_TOUCHES, check_position_poses
+from tcfgui.core.errors import DegeneratePoseSetError, InputError
+from tcfgui.core.transforms import transform_from_rotation_translation
+
+FloatArray = NDArray[np.float64]
+
+#: Position methods accepted by :func:`solve_position`.
+METHODS = ("pivot", "paper", "robust")
+#: Up to this many poses the robust method tries every three-pose subset.
+EXHAUSTIVE_MAX_POSES = 12
+#: Number of random three-pose subsets the robust method tries for more poses.
+RANDOM_SUBSETS = 300
+#: Above this many poses the robust median residual is taken over a random sample.
+MEDIAN_SAMPLE = 1000
+#: More rejected poses than this are reported in one warning.
+MAX_REJECTION_WARNINGS = 5
+#: A pose is kept while its residual is within this many noise standard deviations
+#: (per axis); 4.03 is the 99.9 % point of the length of a 3-D Gaussian vector.
+INLIER_SIGMAS = 4.03
+#: Residuals below this are never called blunders (mm): hand touches are not better.
+INLIER_MIN_THRESHOLD_MM = 0.05
+#: Leave-one-out shifts neglect leverages below this bound (relative error of the shift).
+LEVERAGE_NEGLIGIBLE = 1e-3
+#: RMS residual above which a warning is given (mm).
+WARN_RMS_MM = 1.0
+#: Leave-one-out TCP shift above which a warning is given (mm).
+WARN_LOO_SHIFT_MM = 1.0
+#: Median of the length of a 3-D standard Gaussian vector (scales a median residual to sigma).
+_CHI3_MEDIAN = 1.5382
+
+
+@dataclass(frozen=True)
+class PositionResult:
+    """The TCP offset found from touches of one fixed point, with its quality figures.
+
+    Attributes
+    ----------
+    method : str
+        ``pivot``, ``paper`` or ``robust``.
+    tcp_mm : ndarray, shape (3,)
+        ``p_flange_tcp``: the TCP in the flange frame (mm).
+    pivot_mm : ndarray, shape (3,)
+        The reference point ``X`` in base (mm).
+    residuals_mm : ndarray, shape (N,)
+        ``|R_i p + e_i - X|`` for every pose, rejected ones included (mm).
+    mean_mm, rms_mm, max_mm : float
+        Mean, RMS and largest residual over the poses used (mm).
+    std_mm : ndarray, shape (3,)
+        Standard deviation of each TCP component (mm, flange frame).
+    covariance_mm2 : ndarray, shape (3, 3)
+        Covariance of the TCP (mm², flange frame).
+    condition_number, smallest_singular_value : float
+        Of the 3-column system solved for the TCP (module docstring).
+    loo_shift_mm : ndarray, shape (N,)
+        How far the TCP moves without each pose (mm); ``inf`` when the others
+        cannot determine it; 0 for rejected poses.
+    rejected : tuple of int
+        0-based indices of the poses the robust method left out.
+    warnings : tuple of str
+        Plain-words warnings.
+    """
+
+    method: str
+    tcp_mm: FloatArray
+    pivot_mm: FloatArray
+    residuals_mm: FloatArray
+    mean_mm: float
+    rms_mm: float
+    max_mm: float
+    std_mm: FloatArray
+    covariance_mm2: FloatArray
+    condition_number: float
+    smallest_singular_value: float
+    loo_shift_mm: FloatArray
+    rejected: tuple[int, ...]
+    warnings: tuple[str, ...]
+
+    def to_json(self) -> dict:
+        """The ``position`` object of ``tcfgui solve --json`` (DESIGN.md §4.3), plus extras.
+
+        An infinite leave-one-out shift is written as ``null``.
+        """
+        return {
+            "method": self.method,
+            "tcp_mm": self.tcp_mm.tolist(),
+            "pivot_mm": self.pivot_mm.tolist(),
+            "residuals_mm": self.residuals_mm.tolist(),
+            "mean_mm": self.mean_mm,
+            "rms_mm": self.rms_mm,
+            "max_mm": self.max_mm,
+            "std_mm": self.std_mm.tolist(),
+            "covariance_mm2": self.covariance_mm2.tolist(),
+            "condition_number": self.condition_number,
+            "smallest_singular_value": self.smallest_singular_value,
+            "loo_shift_mm": [float(v) if np.isfinite(v) else None for v in self.loo_shift_mm],
+            "rejected": list(self.rejected),
+        }
+
+
+@dataclass(frozen=True)
+class _Fit:
+    p: FloatArray  # (3,) TCP, flange
+    X: FloatArray  # (3,) reference point, base
+    covariance: FloatArray  # (3, 3)
+    singular_values: FloatArray  # (3,) of the 3-column system, descending
+    loo: FloatArray  # (N,)
+    used: NDArray[np.bool_]  # (N,) poses in the final fit
+    residuals: FloatArray  # (N,) |R_i p + e_i - X| for every pose
+
+
+def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> PositionResult:
+    """Find the TCP offset from N >= 4 touches of one fixed reference point.
+
+    Parameters
+    ----------
+    T_base_flange_all : array_like, shape (N, 4, 4)
+        Flange poses in base (mm) at which the tool tip touched the point.
+    method : {"pivot", "paper", "robust"}
+        See the module docstring.
+
+    Returns
+    -------
+    PositionResult
+
+    Raises
+    ------
+    InputError
+        Malformed poses or an unknown method.
+    DegeneratePoseSetError
+        The poses cannot determine the TCP (see :mod:`tcfgui.core.diagnostics`).
+    """
+    if method not in METHODS:
+        raise InputError(f"position method: expected one of {', '.join(METHODS)}, got {method!r}")
+    diversity = check_position_poses(T_base_flange_all)
+    T = np.asarray(T_base_flange_all, dtype=float)
+    R, e = np.ascontiguousarray(T[:, :3, :3]), np.ascontiguousarray(T[:, :3, 3])
+    warnings = list(diversity.warnings)
+    if method == "pivot":
+        fit = _fit_pivot(R, e)
+    elif method == "paper":
+        fit = _fit_paper(R, e)
+    else:
+        fit = _fit_robust(R, e, warnings)
+    return _result(method, fit, warnings)
+
+
+def _result(method: str, fit: _Fit, warnings: list[str]) -> PositionResult:
+    residuals = fit.residuals
+    used = residuals[fit.used]
+    rms = float(np.sqrt(np.mean(used**2)))
+    if rms > WARN_RMS_MM:
+        worst = int(np.flatnonzero(fit.used)[np.argmax(used)])
+        warnings.append(
+            f"RMS residual {rms:.2f} mm is large: check that the tip really touched the "
+            f"reference point in pose {worst + 1} ({residuals[worst]:.2f} mm off)"
+        )
+    _warn_loo(fit.loo, warnings)
+    sv = fit.singular_values
+    return PositionResult(
+        method=method,
+        tcp_mm=fit.p,
+        pivot_mm=fit.X,
+        residuals_mm=residuals,
+        mean_mm=float(np.mean(used)),
+        rms_mm=rms,
+        max_mm=float(np.max(used)),
+        std_mm=np.sqrt(np.diag(fit.covariance)),
+        covariance_mm2=fit.covariance,
+        condition_number=float(sv[0] / sv[-1]),
+        smallest_singular_value=float(sv[-1]),
+        loo_shift_mm=fit.loo,
+        rejected=tuple(int(i) for i in np.flatnonzero(~fit.used)),
+        warnings=tuple(warnings),
+    )
+
+
+def _warn_loo(loo: FloatArray, warnings: list[str]) -> None:
+    k = int(np.argmax(loo))
+    if not np.isfinite(loo[k]):
+        warnings.append(
+            f"without pose {k + 1} the other poses cannot determine the TCP: "
+            "add touches from more varied orientations"
+        )
+    elif loo[k] > WARN_LOO_SHIFT_MM:
+        warnings.append(
+            f"without pose {k + 1} the TCP moves by {loo[k]:.2f} mm: check that touch, "
+            "or add touches from more varied orientations"
+        )
+
+
+def _fit_pivot(R: FloatArray, e: FloatArray) -> _Fit:
+    """Joint least squares of TCP and reference point (module docstring)."""
+    n = len(R)
+    ones = np.ones(n)
+    Rm = (ones @ R.reshape(n, 9)).reshape(3, 3) / n
+    em = ones @ e / n
+    C = (R - Rm).reshape(3 * n, 3)
+    b = (e - em).reshape(3 * n)  # the centred system is C p = -b
+    S = C.T @ C
+    S_inv = np.linalg.inv(S)
+    p0 = S_inv @ -(C.T @ b)
+    r = C @ p0 + b
+    # One step of iterative refinement gives the accuracy of QR: the diagnostics keep
+    # cond(C) below about 12, and the residual r is computed directly.
+    delta = -(S_inv @ (C.T @ r))
+    p = p0 + delta
+    r = (r + C @ delta).reshape(n, 3)
+    r2 = (r * r) @ np.ones(3)  # squared residual of each pose (a matrix product is fastest)
+    return _Fit(
+        p=p,
+        X=Rm @ p + em,
+        covariance=np.sum(r2) / (3 * n - 6) * S_inv,
+        singular_values=np.sqrt(np.clip(np.linalg.eigvalsh(S)[::-1], 0.0, None)),
+        loo=_leave_one_out(C.reshape(n, 3, 3), r, S_inv, 1.0 - 1.0 / n),
+        used=np.ones(n, dtype=bool),
+        residuals=np.sqrt(r2),
+    )
+
+
+def _fit_paper(R: FloatArray, e: FloatArray) -> _Fit:
+    """The seed paper's differences to pose 1, eqs. 8-12 (module docstring)."""
+    n = len(R)
+    D, d = R[1:] - R[0], e[0] - e[1:]
+    p, G_inv, sv = _lstsq_blocks(D, d)
+    r = D @ p - d
+    s2 = np.sum(r**2) / (3 * (n - 1) - 3)
+    loo = np.empty(n)
+    loo[1:] = _leave_one_out(D, r, G_inv, 1.0)
+    loo[0] = _paper_without_first(R, e, p)
+    X = np.mean(R @ p + e, axis=0)
+    return _Fit(
+        p=p,
+        X=X,
+        covariance=s2 * G_inv,
+        singular_values=sv,
+        loo=loo,
+        used=np.ones(n, dtype=bool),
+        residuals=np.linalg.norm(R @ p + e - X, axis=1),
+    )
+
+
+def _paper_without_first(R: FloatArray, e: FloatArray, p: FloatArray) -> float:
+    """TCP shift of the paper method without pose 1 (pose 2 becomes the reference)."""
+    p_without, _, sv = _lstsq_blocks(R[2:] - R[1], e[1] - e[2:])
+    if sv[-1] <= 1e-9 * sv[0]:
+        return float("inf")
+    return float(np.linalg.norm(p_without - p))
+
+
+def _lstsq_blocks(D: FloatArray, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Least squares (QR) of 3x3 blocks ``D_i p = d_i``: p, (DᵀD)⁻¹ and the singular values."""
+    Q, U = np.linalg.qr(D.reshape(-1, 3))
+    p = np.linalg.solve(U, Q.T @ d.reshape(-1))
+    U_inv = np.linalg.inv(U)
+    return p, U_inv @ U_inv.T, np.linalg.svd(U, compute_uv=False)
+
+
+def _leave_one_out(C: FloatArray, r: FloatArray, G_inv: FloatArray, c: float) -> FloatArray:
+    """Length of the TCP shift on removing each 3-row block of a least-squares system.
+
+    ``C`` (M, 3, 3) are the p-columns of the blocks, ``r`` (M, 3) their residuals,
+    ``G_inv`` (3, 3) the inverse p normal matrix, and the leverage of block i is
+    ``(1 - c) I + C_i G⁻¹ C_iᵀ`` (c = 1 for the paper's system; c = 1 - 1/N for the
+    pivot system, whose reference-point columns add I/N). With ``G⁻¹ = L Lᵀ`` and
+    ``B_i = C_i L`` the shift is ``L B_iᵀ (c I - B_i B_iᵀ)⁻¹ r_i`` (module docstring).
+    A block the others cannot do without gives ``inf``. The 3x3 algebra runs on
+    length-M vectors (entry by entry). When a bound on every leverage is below
+    :data:`LEVERAGE_NEGLIGIBLE` (many poses), ``(c I - B_i B_iᵀ)⁻¹ ≈ I`` changes
+    the shifts by less than that fraction and the cheaper form is used.
+    """
+    m = len(C)
+    C_norm2 = (C.reshape(m, 9) ** 2) @ np.ones(9)  # squared Frobenius norm of each block
+    leverage_bound = (1.0 - c) + np.max(C_norm2) * np.linalg.norm(G_inv, 2)
+    if leverage_bound < LEVERAGE_NEGLIGIBLE:
+        shift = np.einsum("mji,mj->mi", C, r) @ G_inv
+        return np.sqrt((shift * shift) @ np.ones(3))
+    L = np.linalg.cholesky(G_inv)
+    B = np.ascontiguousarray((C.reshape(3 * m, 3) @ L).reshape(m, 9).T).reshape(3, 3, m)
+    rt = np.ascontiguousarray(r.T)
+    K = [[c * (j == k) - np.sum(B[j] * B[k], axis=0) for k in range(3)] for j in range(3)]
+    adj = [[K[(k + 1) % 3][(j + 1) % 3] * K[(k + 2) % 3][(j + 2) % 3]
+            - K[(k + 1) % 3][(j + 2) % 3] * K[(k + 2) % 3][(j + 1) % 3]
+            for k in range(3)] for j in range(3)]  # fmt: skip
+    det = K[0][0] * adj[0][0] + K[0][1] * adj[1][0] + K[0][2] * adj[2][0]
+    singular = det < 1e-9
+    det = np.where(singular, 1.0, det)
+    w = [sum(adj[j][k] * rt[k] for k in range(3)) / det for j in range(3)]
+    v = np.stack([sum(B[j][k] * w[j] for j in range(3)) for k in range(3)], axis=1)
+    shift = np.linalg.norm(v @ L.T, axis=1)
+    shift[singular] = np.inf
+    return shift
+
+
+def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
+    """Least median of squares over three-pose subsets, then pivot refits (module docstring)."""
+    n = len(R)
+    keep_min = max(MIN_TOUCHES, n // 2 + 1)
+    p, X = _best_subset_fit(R, e)
+    used, forced = _inliers(R, e, p, X, 1.0, keep_min)
+    for _ in range(10):
+        fit = _fit_pivot(R[used], e[used])
+        new, forced_now = _inliers(R, e, fit.p, fit.X, _dof_factor(used.sum()), keep_min)
+        forced |= forced_now
+        if np.array_equal(new, used):
+            break
+        used = new
+    fit = _fit_pivot(R[used], e[used])
+    residuals = fit.residuals if used.all() else np.linalg.norm(R @ fit.p + e - fit.X, axis=1)
+    rejected = np.flatnonzero(~used)
+    if len(rejected) <= MAX_REJECTION_WARNINGS:
+        for i in rejected:
+            warnings.append(f"pose {i + 1} rejected: {residuals[i]:.1f} mm from the others")
+    else:
+        warnings.append(
+            f"{len(rejected)} poses rejected, {residuals[rejected].min():.1f} to "
+            f"{residuals[rejected].max():.1f} mm from the others (see the rejected list)"
+        )
+    kept_bad = used & forced
+    if kept_bad.any():
+        warnings.append(
+            f"robust: {_pose_list(np.flatnonzero(kept_bad))} also look like bad touches "
+            f"(up to {residuals[kept_bad].max():.1f} mm off), but at least {keep_min} of the "
+            f"{n} poses must be kept: capture more touches"
+        )
+    if not used.all():
+        try:
+            check_position_poses(transform_from_rotation_translation(R[used], e[used]))
+        except DegeneratePoseSetError as err:
+            raise DegeneratePoseSetError(
+                f"after rejecting {_pose_list(np.flatnonzero(~used))}, {err}",
+                reason=err.reason,
+                details=err.details,
+            ) from err
+    loo = np.zeros(n)
+    loo[used] = fit.loo
+    return _Fit(fit.p, fit.X, fit.covariance, fit.singular_values, loo, used, residuals)
+
+
+def _best_subset_fit(R: FloatArray, e: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The pivot fit of three poses with the least median residual.
+
+    The median is taken over all poses, or over :data:`MEDIAN_SAMPLE` seeded
+    random ones for more.
+    """
+    n = len(R)
+    rng = np.random.default_rng(0)
+    if n <= EXHAUSTIVE_MAX_POSES:
+        subsets = np.array(list(itertools.combinations(range(n), 3)))
+    else:
+        subsets = np.array([rng.choice(n, 3, replace=False) for _ in range(RANDOM_SUBSETS)])
+    Rs, es = R[subsets], e[subsets]  # (H, 3, 3, 3), (H, 3, 3)
+    Rm, em = Rs.mean(axis=1), es.mean(axis=1)
+    G = 3.0 * (np.eye(3) - np.swapaxes(Rm, 1, 2) @ Rm)
+    rhs = -np.einsum("hkji,hkj->hi", Rs, es) + 3.0 * np.einsum("hji,hj->hi", Rm, em)
+    p = np.einsum("hij,hj->hi", np.linalg.pinv(G), rhs)
+    X = np.einsum("hij,hj->hi", Rm, p) + em
+    sample = slice(None)
+    if n > MEDIAN_SAMPLE:
+        sample = np.sort(rng.choice(n, MEDIAN_SAMPLE, replace=False))
+    tips = np.einsum("nij,hj->hni", R[sample], p) + e[sample]  # (H, n, 3)
+    medians = np.median(np.linalg.norm(tips - X[:, None], axis=2), axis=1)
+    best = int(np.argmin(medians))
+    return p[best], X[best]
+
+
+def _inliers(
+    R: FloatArray, e: FloatArray, p: FloatArray, X: FloatArray, dof_factor: float, keep_min: int
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Poses within the noise threshold of the fit (p, X), and those kept beyond it.
+
+    The noise sigma is estimated from the median residual, times ``dof_factor``
+    to undo the shrinking of the residuals of the poses the fit used. When fewer
+    than ``keep_min`` poses are within the threshold, the ``keep_min`` best are
+    used; the second mask marks those beyond the threshold.
+    """
+    residuals = np.linalg.norm(R @ p + e - X, axis=1)
+    sigma = dof_factor * np.median(residuals) / _CHI3_MEDIAN
+    within = residuals <= max(INLIER_SIGMAS * sigma, INLIER_MIN_THRESHOLD_MM)
+    if within.sum() >= keep_min:
+        return within, np.zeros(len(R), dtype=bool)
+    used = np.zeros(len(R), dtype=bool)
+    used[np.argsort(residuals)[:keep_min]] = True
+    return used, used & ~within
+
+
+def _dof_factor(n_used: int) -> float:
+    """``sqrt(3n / (3n - 6))``: residuals of a pivot fit on n poses are that much too small."""
+    return float(np.sqrt(3 * n_used / (3 * n_used - 6)))
+
+
+def _pose_list(indices: NDArray[np.intp]) -> str:
+    numbers = [str(i + 1) for i in indices]
+    return ("pose " if len(numbers) == 1 else "poses ") + ", ".join(numbers)
