@@ -418,7 +418,13 @@ class Scene3D(QWidget):
 
     def set_identified_tool(self, T_flange_tool) -> None:
         """Show the identified tool frame ``T_flange_tool`` (4, 4) as a triad; None hides it."""
-        self._T_flange_tool = None if T_flange_tool is None else np.array(T_flange_tool, float)
+        if T_flange_tool is not None:
+            T_flange_tool = np.array(T_flange_tool, dtype=float)
+            if T_flange_tool.shape != (4, 4) or not np.all(np.isfinite(T_flange_tool)):
+                raise ValueError(
+                    f"T_flange_tool must be a finite 4x4 transform, got {T_flange_tool}"
+                )
+        self._T_flange_tool = T_flange_tool
         self._update_identified()
 
     def _identified_frame(self) -> np.ndarray | None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from PySide6.QtGui import QGuiApplication
 from PySide6.QtWidgets import QLabel
 
 from tcfgui.core.robot_io import load_robot
@@ -15,6 +16,13 @@ from tcfgui.ui.scene3d import Scene3D
 
 Q = np.radians([10.0, 50.0, -95.0, 5.0, -45.0, 60.0])
 TOOL = ToolGeometry(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 100.0], [15.0, -10.0, 160.0]]), 6.0)
+
+
+@pytest.fixture
+def offscreen(qapp):
+    """These tests are about Qt's offscreen platform (the suite's default)."""
+    if QGuiApplication.platformName() != "offscreen":
+        pytest.skip(f"needs the offscreen platform, running on {QGuiApplication.platformName()}")
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +48,7 @@ def scene(make_scene, robot):
     return widget
 
 
-def test_probe_says_no_opengl_on_offscreen(qapp):
+def test_probe_says_no_opengl_on_offscreen(offscreen):
     ok, reason = opengl_available()
     assert not ok
     assert "platform offscreen" in reason
@@ -51,7 +59,7 @@ def test_probe_can_be_switched_off(qapp, monkeypatch):
     assert opengl_available.__wrapped__() == (False, "OpenGL switched off by TCFGUI_NO_OPENGL")
 
 
-def test_notice_replaces_the_view_without_opengl(make_scene, qtlog):
+def test_notice_replaces_the_view_without_opengl(offscreen, make_scene, qtlog):
     widget = make_scene()
     widget.show()
     assert not widget.gl_enabled
@@ -166,6 +174,7 @@ def test_captured_tips_and_magnified_residuals(scene):
         (lambda s: s.set_captured_tips(np.zeros((3, 3)), highlight=3), "highlight 3"),
         (lambda s: s.set_residual_magnification(0.0), "must be > 0"),
         (lambda s: s.set_view_preset("back"), "unknown view preset"),
+        (lambda s: s.set_identified_tool(np.eye(3)), "4x4 transform"),
     ],
 )
 def test_bad_arguments_are_refused(scene, call, match):
