@@ -60,8 +60,10 @@ FLANGE_THICKNESS_MM = 12.0
 TRIAD_RADIUS = 0.035
 TIP_SIZE_PX, HIGHLIGHT_SIZE_PX, REFERENCE_SIZE_PX = 9.0, 15.0, 14.0
 FOCUS_DISTANCE_MM = 450.0
-#: Preset views put the camera this many bounding radii from the content's centre.
-FIT_DISTANCE = 2.9
+#: Preset views leave this much room around the content's bounding sphere.
+FIT_MARGIN = 1.1
+#: pyqtgraph's horizontal field of view (degrees).
+FIELD_OF_VIEW_DEG = 60.0
 MIN_FIT_RADIUS_MM = 300.0
 
 _NO_POINTS = np.zeros((0, 3))
@@ -276,6 +278,7 @@ class Scene3D(QWidget):
         self._highlight: int | None = None
         self._factor = 100.0
         self._preset = "iso"
+        self._fitted_camera: dict | None = None
         self._camera = {
             "center": np.zeros(3),
             "distance": 2500.0,
@@ -399,22 +402,26 @@ class Scene3D(QWidget):
             return
         mesh = None
         if self._spike is not None:
-            mesh = self._spike_mesh(float(height_mm))
+            mesh = self._spike_mesh(float(self._spike[0][2]), self._spike[1])
             self._items.spike.setTransform(_qmatrix(_translation(self._spike[0])))
         self._items.set_mesh(self._items.spike, mesh)
 
     @staticmethod
-    def _spike_mesh(height: float) -> scene.Mesh:
-        """Spike about its tip (origin): a cone on a flat plinth."""
+    def _spike_mesh(tip_z: float, height: float) -> scene.Mesh:
+        """Spike about its tip (origin): a cone on a plinth, on a post down to the floor."""
         radius = max(6.0, 0.1 * height)
-        plinth_top = [0.0, 0.0, -height]
-        plinth_bottom = [0.0, 0.0, -height - 0.08 * height]
-        return scene.concatenate_meshes(
-            [
-                scene.cone_mesh([0.0, 0.0, 0.0], height, radius, sides=28),
-                scene.cylinder_mesh(plinth_bottom, plinth_top, 3.0 * radius, 28),
-            ]
-        )
+        plinth_top = -height
+        plinth_bottom = plinth_top - 0.08 * height
+        parts = [
+            scene.cone_mesh([0.0, 0.0, 0.0], height, radius, sides=28),
+            scene.cylinder_mesh([0.0, 0.0, plinth_bottom], [0.0, 0.0, plinth_top], 3 * radius, 28),
+        ]
+        floor = -tip_z  # the base frame's z = 0 plane, in the spike's local frame
+        if plinth_bottom - floor > 1.0:
+            parts.append(
+                scene.cylinder_mesh([0.0, 0.0, floor], [0.0, 0.0, plinth_bottom], radius, 20)
+            )
+        return scene.concatenate_meshes(parts)
 
     def set_identified_tool(self, T_flange_tool) -> None:
         """Show the identified tool frame ``T_flange_tool`` (4, 4) as a triad; None hides it."""
@@ -524,7 +531,23 @@ class Scene3D(QWidget):
         points = self._content_points()
         low, high = points.min(axis=0), points.max(axis=0)
         radius = max(0.5 * float(np.linalg.norm(high - low)), MIN_FIT_RADIUS_MM)
-        self._set_camera(0.5 * (low + high), FIT_DISTANCE * radius, elevation, azimuth)
+        tan_horizontal = np.tan(np.radians(0.5 * FIELD_OF_VIEW_DEG))
+        tan_vertical = tan_horizontal * max(self.height(), 1) / max(self.width(), 1)
+        distance = FIT_MARGIN * radius / min(tan_horizontal, tan_vertical)
+        self._set_camera(0.5 * (low + high), distance, elevation, azimuth)
+        self._fitted_camera = self.camera()
+
+    def resizeEvent(self, event) -> None:
+        """Re-fit a preset view to the new shape unless the user has moved the camera."""
+        super().resizeEvent(event)
+        if self._preset in VIEW_PRESETS and self._camera_unmoved():
+            self.set_view_preset(self._preset)
+
+    def _camera_unmoved(self) -> bool:
+        fitted, now = self._fitted_camera, self.camera()
+        if fitted is None:
+            return False
+        return all(np.allclose(fitted[key], now[key]) for key in fitted)
 
     def _content_points(self) -> np.ndarray:
         """Points (K, 3) mm the presets keep in view: base foot, robot, tool tip, spike."""
