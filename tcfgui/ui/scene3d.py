@@ -325,7 +325,7 @@ class Scene3D(QWidget):
             self._items.set_floor(max(2000.0, 200.0 * np.ceil(2.4 * self._reach / 200.0)))
         self.set_joint_frames(frames)
         self._update_base()
-        self.set_view_preset(self._preset)
+        self.set_view_preset(self._preset if self._preset in VIEW_PRESETS else "iso")
 
     def set_joint_frames(self, frames) -> None:
         """Move the robot to link frames ``frames`` (8, 4, 4) mm: ``robot.link_frames(q)``.

@@ -202,3 +202,5 @@ def test_focus_on_spike(scene):
     camera = scene.camera()
     assert_allclose(camera["center"], [600.0, 100.0, 200.0], atol=0)
     assert camera["distance"] == scene3d.FOCUS_DISTANCE_MM
+    scene.set_robot(load_robot("ur5e"))  # a new robot after a close-up: back to a preset
+    assert scene.scene_state()["view_preset"] == "iso"
