@@ -15,6 +15,13 @@ import pytest
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 
+def pytest_configure(config):
+    """Share OpenGL resources between contexts; must precede the QApplication."""
+    from tcfgui.ui.gl_probe import enable_shared_contexts
+
+    enable_shared_contexts()
+
+
 @pytest.fixture(scope="session")
 def require_opengl():
     """Skip (or, when TCFGUI_REQUIRE_OPENGL=1, fail) without a usable OpenGL context."""
