@@ -1,0 +1,226 @@
+"""Generate the example pose sets of ``resources/posesets`` (deterministic, seeded).
+
+For every built-in robot: a pointer tool with a known ``T_flange_tool`` (TCP
+(12, -8, 180) mm, tilted), a reference spike in reach, six touches of the spike
+tilted 25-40° about four different horizontal axes, and the three orientation
+poses of the paper (tool axes parallel to the base axes at p5; p6 = p5 + 100 mm
+along the tool's x; p7 = p6 + 100 mm along the tool's z; one flange
+orientation). The joints come from inverse kinematics. Two files per robot:
+``<robot>-pointer-clean.tcfposes.json`` (exact) and
+``<robot>-pointer-noisy.tcfposes.json`` (every target moved by isotropic
+Gaussian noise, sigma 0.2 mm per axis). The truth is stored as the top-level
+``truth`` key, which a pose-set load keeps.
+
+Usage: ``python scripts/make_posesets.py [--out FOLDER]`` (default: the shipped
+``resources/posesets``). Re-running it reproduces the committed files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import zlib
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from tcfgui.core.dh import Robot
+from tcfgui.core.ik import solve_ik
+from tcfgui.core.poseset import Pose, PoseSet, save_poseset
+from tcfgui.core.robot_io import builtin_robot_names, load_robot
+from tcfgui.core.transforms import rotation_angle_between, transform_from_rotation_translation
+from tcfgui.paths import resource_path
+
+#: The pointer: TCP offset (mm) and tilt of its axes in the flange frame.
+TOOL_TCP_MM = (12.0, -8.0, 180.0)
+TOOL_TILT_ZYX_DEG = (30.0, 0.0, 15.0)
+#: Touch tilts (deg) and the horizontal base axes (angle from base x, deg) they turn about.
+TILT_RANGE_DEG = (25.0, 40.0)
+TILT_AXES_DEG = (0.0, 180.0, 90.0, 270.0, 45.0, 135.0)
+#: Length of the orientation moves p5 -> p6 and p6 -> p7 (mm).
+MOVE_MM = 100.0
+#: Touch noise of the noisy files (mm, standard deviation per axis).
+NOISE_MM = 0.2
+#: IK must reach every target this closely (mm, rad) for a usable exact pose set.
+IK_TOLERANCE_MM, IK_TOLERANCE_RAD = 1e-9, 1e-9
+#: Random joint vectors drawn, and how many of the best are tried, per search.
+CANDIDATES, ATTEMPTS = 4000, 60
+#: The reference point and the orientation poses lie this high above the base and this
+#: far from its z axis (mm).
+MIN_HEIGHT_MM, MIN_RADIUS_MM = 100.0, 250.0
+
+
+def true_tool() -> np.ndarray:
+    """``T_flange_tool`` of the pointer (4x4, mm)."""
+    R = Rotation.from_euler("ZYX", TOOL_TILT_ZYX_DEG, degrees=True).as_matrix()
+    return transform_from_rotation_translation(R, TOOL_TCP_MM)
+
+
+def _candidates(robot: Robot, tool, R_goal, rng) -> tuple[np.ndarray, np.ndarray]:
+    """Random joint vectors (and their TCP poses), closest tool orientation to ``R_goal`` first.
+
+    Only poses with the TCP at least :data:`MIN_HEIGHT_MM` above the base and
+    :data:`MIN_RADIUS_MM` from its z axis are kept.
+    """
+    lo, hi = np.maximum(robot.q_min, -np.pi), np.minimum(robot.q_max, np.pi)
+    q = rng.uniform(0.8 * lo, 0.8 * hi, size=(CANDIDATES, 6))
+    T = robot.fk(q) @ tool
+    keep = (T[:, 2, 3] > MIN_HEIGHT_MM) & (np.hypot(T[:, 0, 3], T[:, 1, 3]) > MIN_RADIUS_MM)
+    order = np.argsort(rotation_angle_between(T[keep, :3, :3], R_goal), kind="stable")
+    return q[keep][order][:ATTEMPTS], T[keep][order][:ATTEMPTS]
+
+
+def _ik(robot: Robot, T: np.ndarray, tool: np.ndarray, q_seed) -> np.ndarray | None:
+    """Joints putting the TCP exactly at ``T`` (within the limits), or None."""
+    result = solve_ik(robot, T, q_seed, T_flange_tool=tool)
+    reached = robot.fk(result.q) @ tool
+    ok = (
+        result.success
+        and np.linalg.norm(reached[:3, 3] - T[:3, 3]) < IK_TOLERANCE_MM
+        and rotation_angle_between(reached[:3, :3], T[:3, :3]) < IK_TOLERANCE_RAD
+        and bool(robot.within_limits(result.q))
+    )
+    return result.q if ok else None
+
+
+def _chain(robot: Robot, targets, tool, seeds) -> list[np.ndarray] | None:
+    """Joints for every target; seed None means "the previous target's solution"."""
+    solutions: list[np.ndarray] = []
+    for T, seed in zip(targets, seeds, strict=True):
+        q = _ik(robot, T, tool, solutions[-1] if seed is None else seed)
+        if q is None:
+            return None
+        solutions.append(q)
+    return solutions
+
+
+def _touch_targets(X: np.ndarray, R_down: np.ndarray, rng) -> list[np.ndarray]:
+    """Six ``T_base_tcp`` touching ``X``, tilted 25-40° about horizontal base axes."""
+    targets = []
+    for axis_deg in TILT_AXES_DEG:
+        a = np.radians(axis_deg)
+        tilt = np.radians(rng.uniform(*TILT_RANGE_DEG))
+        R_tilt = Rotation.from_rotvec(tilt * np.array([np.cos(a), np.sin(a), 0.0])).as_matrix()
+        targets.append(transform_from_rotation_translation(R_tilt @ R_down, X))
+    return targets
+
+
+def _touches(robot: Robot, tool, rng):
+    """A reference point X in reach (base, mm), the six touch targets and their joints."""
+    R_down = Rotation.from_euler("x", 180, degrees=True).as_matrix()  # tool z towards the floor
+    for q, T in zip(*_candidates(robot, tool, R_down, rng), strict=True):
+        X = T[:3, 3]
+        q_start = _ik(robot, transform_from_rotation_translation(R_down, X), tool, q)
+        if q_start is None:
+            continue
+        targets = _touch_targets(X, R_down, rng)
+        joints = _chain(robot, targets, tool, [q_start] * len(targets))
+        if joints is not None:
+            return X, targets, joints
+    raise RuntimeError(f"{robot.name}: no reachable reference point in {ATTEMPTS} attempts")
+
+
+def _orientation(robot: Robot, tool, rng):
+    """p5, p6, p7 targets with the tool axes parallel to the base axes, and their joints."""
+    for q, T in zip(*_candidates(robot, tool, np.eye(3), rng), strict=True):
+        p5 = T[:3, 3]
+        targets = [
+            transform_from_rotation_translation(np.eye(3), p)
+            for p in (p5, p5 + [MOVE_MM, 0, 0], p5 + [MOVE_MM, 0, MOVE_MM])
+        ]
+        joints = _chain(robot, targets, tool, [q, None, None])
+        if joints is not None:
+            return targets, joints
+    raise RuntimeError(f"{robot.name}: no reachable orientation poses in {ATTEMPTS} attempts")
+
+
+def _noisy(robot: Robot, targets, tool, seeds, rng) -> list[np.ndarray]:
+    """Joints reaching ``targets`` moved by touch noise (redrawn if one is out of reach)."""
+    for _ in range(ATTEMPTS):
+        noisy = [T.copy() for T in targets]
+        for T in noisy:
+            T[:3, 3] += rng.normal(0.0, NOISE_MM, 3)
+        joints = _chain(robot, noisy, tool, seeds)
+        if joints is not None:
+            return joints
+    raise RuntimeError(f"{robot.name}: noisy targets out of reach")
+
+
+def _meta(robot: Robot, X: np.ndarray, noise_mm: float) -> dict:
+    """How the pose set was made, in words, for the file's ``meta``."""
+    yaw, pitch, roll = TOOL_TILT_ZYX_DEG
+    axes = ", ".join(f"{a:g}" for a in TILT_AXES_DEG)
+    noise = (
+        f"isotropic Gaussian, {noise_mm:g} mm standard deviation per axis, added to every "
+        "target position before IK"
+        if noise_mm
+        else "none: the joints reach the targets to 1e-9 mm"
+    )
+    return {
+        "title": f"{robot.title}: pointer tool, "
+        + (f"{noise_mm:g} mm touch noise" if noise_mm else "noise-free"),
+        "generator": "scripts/make_posesets.py (deterministic; re-run it to regenerate)",
+        "tool": f"pointer, TCP {list(TOOL_TCP_MM)} mm, axes Rz({yaw:g}°)·Ry({pitch:g}°)·"
+        f"Rx({roll:g}°) of the flange (see truth)",
+        "reference_point_mm": [round(float(v), 9) for v in X],
+        "touches": f"P1-P6 touch the reference point with the tool tilted "
+        f"{TILT_RANGE_DEG[0]:g}-{TILT_RANGE_DEG[1]:g}° away from pointing down, about "
+        f"horizontal base axes at {axes}° from base x",
+        "orientation": "P7 (orient-origin) at a reachable point with the tool axes parallel "
+        f"to the base axes, P8 (orient-x) {MOVE_MM:g} mm along tool x, P9 (orient-z) "
+        f"{MOVE_MM:g} mm further along tool z, flange orientation held",
+        "noise_mm": noise_mm,
+        "noise": noise,
+    }
+
+
+def _poseset(robot: Robot, joints, tool: np.ndarray, X: np.ndarray, noise_mm: float) -> PoseSet:
+    roles = ["tcp"] * len(TILT_AXES_DEG) + ["orient-origin", "orient-x", "orient-z"]
+    poses = [
+        Pose(f"P{i + 1}", role, joints=q)
+        for i, (q, role) in enumerate(zip(joints, roles, strict=True))
+    ]
+    meta = _meta(robot, X, noise_mm)
+    return PoseSet(
+        poses=poses,
+        robot=robot,
+        robot_ref=robot.name,
+        angle_unit="deg",
+        length_unit="mm",
+        meta=meta,
+        extra={"truth": {"T_flange_tool": np.round(tool, 15).tolist()}},
+    )
+
+
+def make_robot_posesets(name: str) -> tuple[PoseSet, PoseSet]:
+    """The clean and the noisy pose set of the built-in robot ``name``."""
+    robot = load_robot(name)
+    seed = zlib.crc32(name.encode())
+    rng = np.random.default_rng(seed)
+    tool = true_tool()
+    X, touch_targets, touch_joints = _touches(robot, tool, rng)
+    orient_targets, orient_joints = _orientation(robot, tool, rng)
+    noise = np.random.default_rng(seed + 1)
+    noisy = _noisy(robot, touch_targets, tool, touch_joints, noise)
+    noisy += _noisy(robot, orient_targets, tool, orient_joints, noise)
+    clean = touch_joints + orient_joints
+    return _poseset(robot, clean, tool, X, 0.0), _poseset(robot, noisy, tool, X, NOISE_MM)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the clean and noisy pose sets of every built-in robot into ``--out``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=resource_path("posesets"))
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    for name in builtin_robot_names():
+        clean, noisy = make_robot_posesets(name)
+        save_poseset(clean, args.out / f"{name}-pointer-clean.tcfposes.json")
+        save_poseset(noisy, args.out / f"{name}-pointer-noisy.tcfposes.json")
+        print(f"{name}: {len(clean.poses)} poses, clean and noisy")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,199 @@
+"""solve_poseset: the whole tool from a pose set, its JSON and text, the shipped examples."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from scipy.spatial.transform import Rotation
+
+import tcfgui.core
+from tcfgui.core.errors import DegeneratePoseSetError
+from tcfgui.core.poseset import Pose, PoseSet, load_poseset
+from tcfgui.core.robot_io import builtin_robot_names
+from tcfgui.core.solve import format_solution_text, solve_poseset
+from tcfgui.core.transforms import invert_transform, transform_from_rotation_translation
+from tcfgui.paths import resource_dir, resource_path
+
+POSESETS = resource_path("posesets")
+ROOT = resource_dir().parent
+
+
+def _tool(tcp=(12.0, -8.0, 180.0), zyx_deg=(30.0, 0.0, 15.0)) -> np.ndarray:
+    R = Rotation.from_euler("ZYX", zyx_deg, degrees=True).as_matrix()
+    return transform_from_rotation_translation(R, tcp)
+
+
+def _flange_poseset(tool, X=(600.0, 100.0, 200.0), tilts=None, orient="oxz") -> PoseSet:
+    """Exact flange poses: touches of X with tilts (rotvecs, rad), then orientation poses.
+
+    ``orient`` lists the orientation poses to add: ``o`` origin, ``x``, ``z``.
+    """
+    if tilts is None:
+        tilts = [[0.5, 0, 0], [-0.5, 0, 0], [0, 0.6, 0], [0, -0.45, 0.3], [0.3, 0.3, -0.5]]
+    R_down = Rotation.from_euler("x", 180, degrees=True)
+    T_tcp = [
+        transform_from_rotation_translation((Rotation.from_rotvec(t) * R_down).as_matrix(), X)
+        for t in tilts
+    ]
+    poses = [
+        Pose(f"T{i + 1}", "tcp", flange=T @ invert_transform(tool)) for i, T in enumerate(T_tcp)
+    ]
+    origin = np.array(X) + [0.0, 0.0, 50.0]
+    z_move = [100.0, 0, 100.0] if "x" in orient else [0, 0, 100.0]  # along z from p6, or p5
+    places = {"o": origin, "x": origin + [100.0, 0, 0], "z": origin + z_move}
+    names = {"o": "orient-origin", "x": "orient-x", "z": "orient-z"}
+    for key in orient:
+        T = transform_from_rotation_translation(np.eye(3), places[key]) @ invert_transform(tool)
+        poses.append(Pose(key.upper(), names[key], flange=T))
+    return PoseSet(poses=poses)
+
+
+def test_exact_flange_poses_give_the_tool():
+    tool = _tool()
+    sol = solve_poseset(_flange_poseset(tool))
+    assert_allclose(sol.T_flange_tool, tool, atol=1e-9)
+    assert sol.labels == ("T1", "T2", "T3", "T4", "T5")
+    assert sol.orientation is not None and sol.orientation.method == "default"
+    assert sol.position.rms_mm < 1e-9
+
+
+unit = st.floats(-1.0, 1.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    tcp=st.lists(st.floats(-150, 150), min_size=3, max_size=3),
+    q=st.lists(unit, min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 0.2),
+)
+def test_random_tools_are_recovered(tcp, q):
+    tool = transform_from_rotation_translation(Rotation.from_quat(q).as_matrix(), tcp)
+    sol = solve_poseset(_flange_poseset(tool))
+    assert_allclose(sol.T_flange_tool[:3, 3], tcp, atol=1e-9)
+    assert_allclose(sol.T_flange_tool[:3, :3], tool[:3, :3], atol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["pivot", "paper", "robust"])
+def test_every_position_method(method):
+    tool = _tool()
+    sol = solve_poseset(_flange_poseset(tool), method=method)
+    assert sol.position.method == method
+    assert_allclose(sol.T_flange_tool, tool, atol=1e-8)
+
+
+def test_tcp_and_z_only_when_orient_x_is_missing():
+    tool = _tool()
+    sol = solve_poseset(_flange_poseset(tool, orient="oz"))
+    assert sol.orientation.method == "z-only"
+    assert_allclose(sol.T_flange_tool[:3, 2], tool[:3, 2], atol=1e-9)  # the tool z axis
+    assert_allclose(sol.T_flange_tool[:3, 3], tool[:3, 3], atol=1e-9)
+
+
+def test_without_orientation_poses_the_axes_are_the_flange_axes():
+    sol = solve_poseset(_flange_poseset(_tool(), orient=""))
+    assert sol.orientation is None
+    assert_allclose(sol.T_flange_tool[:3, :3], np.eye(3), atol=0)
+    assert any("no orientation poses" in w for w in sol.warnings)
+    assert sol.to_json()["orientation"] is None
+
+
+def test_incomplete_orientation_poses_are_named_in_a_warning():
+    sol = solve_poseset(_flange_poseset(_tool(), orient="x"))
+    assert sol.orientation is None
+    assert any("has only orient-x" in w for w in sol.warnings)
+
+
+def test_two_poses_with_one_orientation_role_are_refused():
+    ps = _flange_poseset(_tool())
+    ps.poses.append(Pose("X2", "orient-x", flange=ps.poses[-2].flange))
+    with pytest.raises(DegeneratePoseSetError, match=r"2 poses have the role 'orient-x' \(X, X2\)"):
+        solve_poseset(ps)
+
+
+def test_too_few_touches_are_refused():
+    with pytest.raises(DegeneratePoseSetError):
+        solve_poseset(_flange_poseset(_tool(), tilts=[[0.5, 0, 0], [0, 0.5, 0], [0, 0, 0.5]]))
+
+
+def test_json_has_the_contract_keys_and_is_strict_json():
+    sol = solve_poseset(_flange_poseset(_tool()))
+    doc = json.loads(json.dumps(sol.to_json(), allow_nan=False))
+    assert set(doc) >= {"position", "orientation", "tool", "warnings"}
+    keys = {"tcp_mm", "pivot_mm", "residuals_mm", "rms_mm", "max_mm", "std_mm", "condition_number"}
+    assert keys <= set(doc["position"])
+    assert {"R_flange_tool", "quaternion_wxyz"} <= set(doc["orientation"])
+    assert_allclose(doc["tool"]["T_flange_tool"], sol.T_flange_tool, atol=0)
+    assert doc["position"]["labels"] == list(sol.labels)
+    assert len(doc["position"]["residuals_mm"]) == 5
+
+
+def test_text_report():
+    sol = solve_poseset(_flange_poseset(_tool(), orient=""))
+    text = format_solution_text(sol, "set.tcfposes.json")
+    assert "set.tcfposes.json" in text
+    assert "x 12.0000 ± " in text and "y -8.0000 ± " in text and "z 180.0000 ± " in text
+    assert "RMS 0.0000" in text and "Condition number" in text
+    assert all(f"T{i}" in text for i in range(1, 6))
+    assert "Warnings:" in text and "no orientation poses" in text
+
+
+def test_text_report_orientation():
+    sol = solve_poseset(_flange_poseset(_tool()))
+    text = format_solution_text(sol, "f")
+    assert "quaternion wxyz" in text
+    assert "yaw 30.0000, pitch 0.0000, roll 15.0000" in text
+
+
+def test_public_api_is_importable():
+    for name in tcfgui.core.__all__:
+        assert callable(getattr(tcfgui.core, name))
+    with pytest.raises(AttributeError):
+        _ = tcfgui.core.no_such_function
+
+
+def test_paper_table2_is_refused_with_a_reason():
+    ps = load_poseset(POSESETS / "paper-table2.tcfposes.json")
+    with pytest.raises(DegeneratePoseSetError) as info:
+        solve_poseset(ps)
+    assert info.value.reason in ("orientations-too-similar", "single-rotation-axis")
+    assert "°" in str(info.value) or "deg" in str(info.value)
+
+
+ROBOTS = builtin_robot_names()
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_clean_example_recovers_its_truth(robot):
+    ps = load_poseset(POSESETS / f"{robot}-pointer-clean.tcfposes.json")
+    truth = np.array(ps.extra["truth"]["T_flange_tool"])
+    sol = solve_poseset(ps)
+    assert_allclose(sol.T_flange_tool[:3, 3], truth[:3, 3], atol=1e-6)
+    assert_allclose(sol.T_flange_tool[:3, :3], truth[:3, :3], atol=1e-6)
+    assert sol.position.rms_mm < 1e-6
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_noisy_example_is_within_a_few_tenths(robot):
+    ps = load_poseset(POSESETS / f"{robot}-pointer-noisy.tcfposes.json")
+    truth = np.array(ps.extra["truth"]["T_flange_tool"])
+    sol = solve_poseset(ps)
+    assert np.linalg.norm(sol.T_flange_tool[:3, 3] - truth[:3, 3]) < 0.5
+    assert 0.05 < sol.position.rms_mm < 0.5  # the noise is there, and only the noise
+    assert_allclose(sol.T_flange_tool[:3, :3], truth[:3, :3], atol=0.02)
+
+
+def test_make_posesets_reproduces_the_committed_files(tmp_path):
+    script = ROOT / "scripts" / "make_posesets.py"
+    subprocess.run(
+        [sys.executable, str(script), "--out", str(tmp_path)], check=True, capture_output=True
+    )
+    made = sorted(p.name for p in tmp_path.iterdir())
+    assert len(made) == 2 * len(ROBOTS)
+    for name in made:
+        assert (tmp_path / name).read_bytes() == (POSESETS / name).read_bytes(), name
