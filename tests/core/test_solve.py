@@ -188,6 +188,22 @@ def test_noisy_example_is_within_a_few_tenths(robot):
     assert_allclose(sol.T_flange_tool[:3, :3], truth[:3, :3], atol=0.02)
 
 
+def _assert_same_document(made, committed, where: str = "") -> None:
+    """Equal JSON documents, numbers to 1e-7 (deg, mm): last bits may differ between BLAS builds."""
+    if isinstance(committed, dict):
+        assert isinstance(made, dict) and made.keys() == committed.keys(), where
+        for key in committed:
+            _assert_same_document(made[key], committed[key], f"{where}.{key}")
+    elif isinstance(committed, list):
+        assert isinstance(made, list) and len(made) == len(committed), where
+        for i, (a, b) in enumerate(zip(made, committed, strict=True)):
+            _assert_same_document(a, b, f"{where}[{i}]")
+    elif isinstance(committed, float):
+        assert made == pytest.approx(committed, abs=1e-7), where
+    else:
+        assert made == committed, where
+
+
 def test_make_posesets_reproduces_the_committed_files(tmp_path):
     script = ROOT / "scripts" / "make_posesets.py"
     subprocess.run(
@@ -196,4 +212,6 @@ def test_make_posesets_reproduces_the_committed_files(tmp_path):
     made = sorted(p.name for p in tmp_path.iterdir())
     assert len(made) == 2 * len(ROBOTS)
     for name in made:
-        assert (tmp_path / name).read_bytes() == (POSESETS / name).read_bytes(), name
+        new = json.loads((tmp_path / name).read_text(encoding="utf-8"))
+        old = json.loads((POSESETS / name).read_text(encoding="utf-8"))
+        _assert_same_document(new, old, f"{name} (re-run scripts/make_posesets.py if intended)")
