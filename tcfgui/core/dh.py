@@ -237,6 +237,7 @@ class Robot:
             if point is not None:
                 for axis, length in zip((x, y, z), point, strict=True):
                     tip = _add_scaled(tip, axis, length)
+            columns = []
             for col in range(N_JOINTS):
                 _, _, z, origin = frames[first + col]
                 w = z if signs[col] == 1.0 else (-z[0], -z[1], -z[2])
@@ -246,8 +247,8 @@ class Robot:
                     w[2] * r[0] - w[0] * r[2],
                     w[0] * r[1] - w[1] * r[0],
                 )
-                for row, value in enumerate(v + w):
-                    J[..., row, col] = value
+                columns.append(v + w)
+            _write_columns(columns, J)
 
         T, J = self._evaluate(q, ((4, 4), (6, 6)), fill)
         if frame == "tool":
@@ -277,7 +278,8 @@ class Robot:
         q = np.asarray(q, dtype=float)
         if q.ndim == 0 or q.shape[-1] != N_JOINTS:
             raise ValueError(f"joint values must have shape (..., {N_JOINTS}), got {q.shape}")
-        if not np.all(np.isfinite(q)):
+        finite = all(map(math.isfinite, q.tolist())) if q.ndim == 1 else np.isfinite(q).all()
+        if not finite:
             raise ValueError("joint values must be finite numbers (got NaN or infinity)")
         return q
 
@@ -370,11 +372,19 @@ def _apply_constant(frame: _Frame, M: list) -> _Frame:
 
 def _write_matrix(frame: _Frame, out: FloatArray) -> None:
     """Write a frame's axes and origin into homogeneous matrices ``out`` ``(..., 4, 4)``."""
-    for col, vec in enumerate(frame):
-        for row in range(3):
-            out[..., row, col] = vec[row]
+    _write_columns(frame, out[..., :3, :])
     out[..., 3, :3] = 0.0
     out[..., 3, 3] = 1.0
+
+
+def _write_columns(columns: list | tuple, out: FloatArray) -> None:
+    """``out[..., row, col] = columns[col][row]``; components are floats or (k,) arrays."""
+    if out.ndim == 2:  # one configuration: every component is a float
+        out[...] = np.array(columns).T
+        return
+    for col, column in enumerate(columns):
+        for row, value in enumerate(column):
+            out[:, row, col] = value
 
 
 def _exact_cos_sin(angle: float) -> tuple[float, float]:

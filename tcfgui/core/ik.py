@@ -1,0 +1,412 @@
+"""Inverse kinematics: pendant jog steps, full-pose IK from a seed, a singularity measure.
+
+Pose error. For a current TCP pose ``(R, p)`` and a target ``(R_t, p_t)`` (base frame) the
+error is ``e = [p_t − p (mm); ω (rad)]`` with ``ω`` the rotation vector of ``R_t · Rᵀ``.
+
+Scaling. Millimetres and radians are made comparable with the robot's characteristic length
+``L`` (:func:`characteristic_length_mm`, the sum of the DH lengths ``|a_i| + |d_i|``: about
+the reach): translational rows of the Jacobian and of the error are divided by ``L``, so one
+radian of TCP rotation weighs as much as ``L`` mm of TCP motion. The same scaled Jacobian gives
+:func:`singularity_measure`, its smallest singular value (dimensionless, 0 = singular).
+
+Steps. Both solvers iterate damped least squares on the scaled system,
+``Δq = (JᵀJ + λ² I)⁻¹ Jᵀ e``. A jog step uses a tiny ``λ`` (an almost exact Newton step, so a
+reachable target is met to 1e-10 mm and 1e-10 rad in two or three iterations) and bounds every
+joint's change per step to :data:`MAX_JOINT_STEP_RAD`: near a singularity the Cartesian step is
+shortened (``IKResult.scale`` < 1) instead of letting joints flip. Joint limits are never
+exceeded: a step that would cross one stops at the limit and reports the joint. Full-pose IK is
+Levenberg–Marquardt (``λ`` adapted to the progress) with the joints projected onto their limits.
+Expected failures are results (``success=False`` with a plain-words ``reason``), not exceptions.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation
+
+from tcfgui.core.dh import Robot
+
+FloatArray = NDArray[np.float64]
+
+#: A jog step may change no joint by more than this (rad): 5°.
+MAX_JOINT_STEP_RAD = math.radians(5.0)
+#: A pose counts as reached when both errors are below these (mm, rad).
+POSITION_TOLERANCE_MM = 1e-10
+ROTATION_TOLERANCE_RAD = 1e-10
+#: Newton iterations allowed for one jog step at one step length.
+JOG_ITERATIONS = 12
+#: Largest joint change of one Newton iteration (rad); beyond it the linearisation is void.
+MAX_NEWTON_STEP_RAD = 0.5
+#: Damping λ (scaled, dimensionless) along near-singular directions of a Newton step.
+SINGULAR_DAMPING = 1e-4
+#: Largest joint change of one Levenberg–Marquardt iteration of :func:`solve_ik` (rad).
+MAX_IK_STEP_RAD = math.radians(20.0)
+#: Levenberg–Marquardt damping at which :func:`solve_ik` gives up (no more progress).
+MAX_IK_DAMPING = 1e6
+#: :func:`solve_ik` iterates towards the tolerances above, but where convergence is slow (a
+#: target on the workspace boundary) it accepts a solution within these (mm, rad).
+IK_ACCEPT_MM = 1e-6
+IK_ACCEPT_RAD = 1e-6
+#: Smallest fraction of a jog step tried before giving up.
+MIN_SCALE = 1e-3
+#: Below this :func:`singularity_measure` a slowed jog step names the singularity.
+SINGULAR_MEASURE = 0.05
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of :func:`jog_cartesian` or :func:`solve_ik`.
+
+    Attributes
+    ----------
+    q : ndarray, shape (6,)
+        Joint values to move to (rad): the solution, the partial step, or the start unchanged.
+    success : bool
+        True when the requested pose (the whole jog step) was reached within tolerance.
+    iterations : int
+        Kinematic evaluations used.
+    position_error_mm, rotation_error_rad : float
+        Remaining distance and rotation angle between the TCP at ``q`` and the requested pose.
+    reason : str
+        ``""`` on success; else what stopped it, in plain words.
+    limited_joints : tuple of int
+        0-based joints that stopped at a limit.
+    scale : float
+        Fraction of the requested jog step actually taken (1 for :func:`solve_ik` results).
+    """
+
+    q: FloatArray
+    success: bool
+    iterations: int
+    position_error_mm: float
+    rotation_error_rad: float
+    reason: str
+    limited_joints: tuple[int, ...] = ()
+    scale: float = 1.0
+
+
+def characteristic_length_mm(robot: Robot) -> float:
+    """Length ``L`` (mm) that weighs TCP translation against rotation: ``Σ |a_i| + |d_i|``."""
+    return max(sum(abs(j.a) + abs(j.d) for j in robot.joints), 1.0)
+
+
+def singularity_measure(robot: Robot, q: ArrayLike) -> float:
+    """Smallest singular value of the flange Jacobian with translation rows divided by ``L``.
+
+    Dimensionless; 0 at a singularity, of order 0.1–1 far from one (see module docstring).
+    """
+    J = _scaled(robot.jacobian(np.asarray(q, dtype=float)), characteristic_length_mm(robot))
+    return float(np.linalg.svd(J, compute_uv=False)[-1])
+
+
+def jog_cartesian(
+    robot: Robot,
+    q: ArrayLike,
+    delta: ArrayLike,
+    frame: str = "base",
+    T_flange_tool: ArrayLike | None = None,
+) -> IKResult:
+    """One Cartesian jog step of the TCP, like a teach pendant.
+
+    Parameters
+    ----------
+    robot : Robot
+    q : array_like, shape (6,)
+        Current joint values (rad).
+    delta : array_like, shape (6,)
+        ``[dx, dy, dz]`` translation of the TCP (mm) and ``[rx, ry, rz]`` rotation vector
+        (rad) about the TCP, both along the axes of ``frame``.
+    frame : {"base", "tool"}
+        Axes of ``delta``: the robot base's, or the tool's at the start of the step.
+    T_flange_tool : array_like, shape (4, 4), optional
+        The TCP on the flange (mm); ``None`` is the flange itself.
+
+    Returns
+    -------
+    IKResult
+        ``scale`` < 1 when the step was shortened near a singularity or at a joint limit.
+    """
+    if frame not in ("base", "tool"):
+        raise ValueError(f"jog frame must be 'base' or 'tool', got {frame!r}")
+    problem = _Problem(robot, T_flange_tool)
+    q0 = _check_joints(q)
+    delta = np.asarray(delta, dtype=float)
+    if delta.shape != (6,) or not np.all(np.isfinite(delta)):
+        raise ValueError(f"jog delta must be 6 finite numbers, got shape {delta.shape}")
+    T0 = problem.tcp_and_jacobian(q0)[0]
+
+    def target(scale: float) -> tuple[FloatArray, FloatArray]:
+        dp, dr = scale * delta[:3], scale * delta[3:]
+        R0, p0 = T0[:3, :3], T0[:3, 3]
+        dR = Rotation.from_rotvec(dr).as_matrix() if dr.any() else np.eye(3)
+        if frame == "base":
+            return dR @ R0, p0 + dp
+        return R0 @ dR, p0 + R0 @ dp
+
+    full = target(1.0)
+    scale, evaluations = 1.0, 1
+    while scale >= MIN_SCALE:
+        q_new, used, reached = problem.newton(q0, *(full if scale == 1.0 else target(scale)))
+        evaluations += used
+        step = float(np.max(np.abs(q_new - q0)))
+        if reached and step <= MAX_JOINT_STEP_RAD * (1 + 1e-9):
+            break
+        # Too far for one step (near a singularity) or not reached: shorten the step.
+        scale *= min(0.9, 0.9 * MAX_JOINT_STEP_RAD / step) if reached else 0.5
+    else:
+        reason = "target out of reach"
+        if singularity_measure(robot, q0) < SINGULAR_MEASURE:
+            reason = f"{_singularity_name(robot, q0)}: cannot move this way"
+        return problem.result(q0, full, evaluations, reason, scale=0.0)
+    limited, fraction = _limit_fraction(robot, q0, q_new)
+    if limited:
+        reason = _limit_reason(robot, limited, q_new)
+        if fraction > 0:
+            q_new, used, _ = problem.newton(q0, *target(scale * fraction))
+            evaluations += used
+        q_new = np.clip(q_new, robot.q_min, robot.q_max) if fraction > 0 else q0
+        return problem.result(q_new, full, evaluations, reason, limited, scale * fraction)
+    if scale < 1.0:
+        reason = f"{_singularity_name(robot, q_new)}: step slowed to {100 * scale:.0f} %"
+        return problem.result(q_new, full, evaluations, reason, scale=scale)
+    return problem.result(q_new, full, evaluations, "")
+
+
+def solve_ik(
+    robot: Robot,
+    T_base_target: ArrayLike,
+    q_seed: ArrayLike,
+    T_flange_tool: ArrayLike | None = None,
+    max_iterations: int = 200,
+) -> IKResult:
+    """Joint values that put the TCP at ``T_base_target``, starting from ``q_seed``.
+
+    Parameters
+    ----------
+    robot : Robot
+    T_base_target : array_like, shape (4, 4)
+        Requested TCP pose in the base frame (mm).
+    q_seed : array_like, shape (6,)
+        Start of the search (rad); the solution found is the one the seed leads to.
+    T_flange_tool : array_like, shape (4, 4), optional
+        The TCP on the flange (mm); ``None`` is the flange itself.
+    max_iterations : int
+        Levenberg–Marquardt iterations allowed.
+
+    Returns
+    -------
+    IKResult
+        ``success`` when converged within the tolerances; otherwise the closest ``q`` found.
+    """
+    problem = _Problem(robot, T_flange_tool)
+    T_target = np.asarray(T_base_target, dtype=float)
+    if T_target.shape != (4, 4) or not np.all(np.isfinite(T_target)):
+        raise ValueError(f"target pose must be a finite 4x4 transform, got {T_target.shape}")
+    R_t, p_t = T_target[:3, :3], T_target[:3, 3]
+    q = np.clip(_check_joints(q_seed), robot.q_min, robot.q_max)
+    e, J = problem.error_and_jacobian(q, R_t, p_t)
+    cost, damping, evaluations = float(e @ e), 1e-3, 1
+    for _ in range(max_iterations):
+        if problem.reached(e) or damping >= MAX_IK_DAMPING:  # reached, or no more progress
+            break
+        step = _levenberg_marquardt_step(J, e, damping)
+        # Joints at a limit that the step pushes further out stay there; the others solve
+        # the problem without them (their Jacobian columns removed).
+        blocked = ((q >= robot.q_max) & (step > 0)) | ((q <= robot.q_min) & (step < 0))
+        if blocked.any():
+            step = _levenberg_marquardt_step(np.where(blocked, 0.0, J), e, damping)
+        q_try = np.clip(q + step, robot.q_min, robot.q_max)
+        e_try, J_try = problem.error_and_jacobian(q_try, R_t, p_t)
+        evaluations += 1
+        cost_try = float(e_try @ e_try)
+        if cost_try < cost:
+            q, e, J, cost = q_try, e_try, J_try, cost_try
+            damping = max(damping / 3.0, 1e-12)
+        else:
+            damping = min(damping * 4.0, MAX_IK_DAMPING)
+    if problem.reached(e, IK_ACCEPT_MM, IK_ACCEPT_RAD):
+        return problem.result(q, (R_t, p_t), evaluations, "")
+    at_limit = tuple(int(i) for i in np.flatnonzero((q <= robot.q_min) | (q >= robot.q_max)))
+    reason = "target out of reach from this seed"
+    if at_limit:
+        reason += f" ({_limit_reason(robot, at_limit, q)})"
+    return problem.result(q, (R_t, p_t), evaluations, reason, at_limit)
+
+
+class _Problem:
+    """One robot and tool: TCP pose, scaled error and Jacobian, Newton iterations."""
+
+    def __init__(self, robot: Robot, T_flange_tool: ArrayLike | None):
+        self.robot = robot
+        self.length = characteristic_length_mm(robot)
+        self._last_key: bytes | None = None
+        self._last: tuple[FloatArray, FloatArray] = (np.eye(4), np.zeros((6, 6)))
+        if T_flange_tool is None:
+            self.T_ft = None
+            self.p_ft = None
+        else:
+            self.T_ft = np.asarray(T_flange_tool, dtype=float)
+            if self.T_ft.shape != (4, 4) or not np.all(np.isfinite(self.T_ft)):
+                raise ValueError(f"T_flange_tool must be a finite 4x4, got {self.T_ft.shape}")
+            self.p_ft = self.T_ft[:3, 3]
+
+    def tcp_and_jacobian(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``T_base_tcp`` (4, 4) and the base-frame Jacobian of the TCP (6, 6).
+
+        The last evaluation is remembered: the solvers often ask twice for the same ``q``.
+        """
+        key = q.tobytes()
+        if key != self._last_key:
+            T, J = self.robot.fk_and_jacobian(q, self.p_ft)
+            self._last = ((T if self.T_ft is None else T @ self.T_ft), J)
+            self._last_key = key
+        return self._last
+
+    def error_and_jacobian(
+        self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """Scaled pose error (6,) and scaled Jacobian (6, 6) at ``q``."""
+        T, J = self.tcp_and_jacobian(q)
+        e = np.empty(6)
+        e[:3] = (p_t - T[:3, 3]) / self.length
+        e[3:] = _rotation_vector(R_t @ T[:3, :3].T)
+        return e, _scaled(J, self.length)
+
+    def reached(
+        self,
+        e: FloatArray,
+        position_mm: float = POSITION_TOLERANCE_MM,
+        rotation_rad: float = ROTATION_TOLERANCE_RAD,
+    ) -> bool:
+        """Whether the scaled error ``e`` is within the tolerances (mm, rad)."""
+        position = self.length * math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
+        rotation = math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2)
+        return position <= position_mm and rotation <= rotation_rad
+
+    def newton(
+        self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
+    ) -> tuple[FloatArray, int, bool]:
+        """Newton iterations towards a nearby target (limits not applied)."""
+        for k in range(1, JOG_ITERATIONS + 1):
+            e, J = self.error_and_jacobian(q, R_t, p_t)
+            if self.reached(e):
+                return q, k, True
+            q = q + _newton_step(J, e)
+        return q, JOG_ITERATIONS, False
+
+    def result(
+        self,
+        q: FloatArray,
+        target: tuple[FloatArray, FloatArray],
+        iterations: int,
+        reason: str,
+        limited: tuple[int, ...] = (),
+        scale: float = 1.0,
+    ) -> IKResult:
+        T = self.tcp_and_jacobian(q)[0]
+        R_t, p_t = target
+        return IKResult(
+            q=q.copy(),
+            success=not reason,
+            iterations=iterations,
+            position_error_mm=float(np.linalg.norm(p_t - T[:3, 3])),
+            rotation_error_rad=float(np.linalg.norm(_rotation_vector(R_t @ T[:3, :3].T))),
+            reason=reason,
+            limited_joints=tuple(limited),
+            scale=float(scale),
+        )
+
+
+def _newton_step(J: FloatArray, e: FloatArray) -> FloatArray:
+    """Joint step solving ``J Δq = e`` (scaled); damped along near-singular directions.
+
+    The plain solve is exact and fast; when ``J`` is (nearly) singular it would ask for a huge
+    step, and the damped SVD solution ``Σ σ_i / (σ_i² + λ²) (u_iᵀ e) v_i`` is used instead.
+    """
+    try:
+        step = np.linalg.solve(J, e)
+        if max(map(abs, step.tolist())) <= MAX_NEWTON_STEP_RAD:
+            return step
+    except np.linalg.LinAlgError:
+        pass
+    U, sigma, Vt = np.linalg.svd(J)
+    step = Vt.T @ (sigma / (sigma**2 + SINGULAR_DAMPING**2) * (U.T @ e))
+    largest = float(np.max(np.abs(step)))
+    return step if largest <= MAX_NEWTON_STEP_RAD else step * (MAX_NEWTON_STEP_RAD / largest)
+
+
+def _levenberg_marquardt_step(J: FloatArray, e: FloatArray, damping: float) -> FloatArray:
+    """``(JᵀJ + damping I)⁻¹ Jᵀ e``, shortened to at most :data:`MAX_IK_STEP_RAD` per joint."""
+    step = np.linalg.solve(J.T @ J + damping * np.eye(6), J.T @ e)
+    largest = float(np.max(np.abs(step)))
+    return step if largest <= MAX_IK_STEP_RAD else step * (MAX_IK_STEP_RAD / largest)
+
+
+def _check_joints(q: ArrayLike) -> FloatArray:
+    q = np.array(q, dtype=float)
+    if q.shape != (6,) or not np.all(np.isfinite(q)):
+        raise ValueError(f"joint values must be 6 finite numbers (rad), got shape {q.shape}")
+    return q
+
+
+def _scaled(J: FloatArray, length: float) -> FloatArray:
+    J = J.copy()
+    J[..., :3, :] /= length
+    return J
+
+
+def _rotation_vector(R: FloatArray) -> FloatArray:
+    """Rotation vector (rad) of a rotation matrix; a fast closed form below 90°.
+
+    ``Rotation.from_matrix(...).as_rotvec()`` costs about 50 µs, too much inside the jog loop,
+    where angles are small; it is used above 90°, where the closed form loses accuracy.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    s = (0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01))
+    sin_angle = math.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
+    cos_angle = 0.5 * (r00 + r11 + r22 - 1.0)
+    if cos_angle < 0.0:
+        return Rotation.from_matrix(R).as_rotvec()
+    factor = 1.0 if sin_angle < 1e-12 else math.atan2(sin_angle, cos_angle) / sin_angle
+    return np.array(s) * factor
+
+
+def _limit_fraction(robot: Robot, q0: FloatArray, q1: FloatArray) -> tuple[tuple[int, ...], float]:
+    """Joints whose move ``q0 → q1`` crosses a limit, and the fraction of the move allowed."""
+    limited, fraction = [], 1.0
+    rows = zip(q0.tolist(), q1.tolist(), robot.q_min.tolist(), robot.q_max.tolist(), strict=True)
+    for i, (a, b, lo, hi) in enumerate(rows):
+        if lo <= b <= hi:
+            continue
+        bound = hi if b > hi else lo
+        if lo <= a <= hi:
+            fraction = min(fraction, (bound - a) / (b - a))
+        elif abs(b - bound) < abs(a - bound):
+            continue  # started outside its limits and moves back towards them
+        else:
+            fraction = 0.0
+        limited.append(i)
+    return tuple(limited), max(fraction, 0.0)
+
+
+def _limit_reason(robot: Robot, joints: tuple[int, ...], q: FloatArray) -> str:
+    """``"joint 3 at its limit (+150.0°)"`` for each joint, naming the side that ``q`` reached."""
+    parts = []
+    for i in joints:
+        middle = 0.5 * (robot.q_min[i] + robot.q_max[i])
+        limit = robot.q_max[i] if q[i] >= middle else robot.q_min[i]
+        parts.append(f"joint {i + 1} at its limit ({math.degrees(limit):+.1f}°)")
+    return "; ".join(parts)
+
+
+def _singularity_name(robot: Robot, q: FloatArray) -> str:
+    """Plain-words name of the nearest singularity, from the joints of the weakest direction."""
+    J = _scaled(robot.jacobian(q), characteristic_length_mm(robot))
+    _, sigma, Vt = np.linalg.svd(J)
+    weakest = int(np.argmax(np.abs(Vt[-1])))
+    kind = "shoulder" if weakest == 0 else "elbow" if weakest in (1, 2) else "wrist"
+    return f"near a singularity ({kind}, measure {sigma[-1]:.3f})"
