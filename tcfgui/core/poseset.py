@@ -108,9 +108,12 @@ class PoseSet:
         Raises
         ------
         PoseSetFormatError
-            A pose has joints but the pose set has no robot.
+            A pose has neither joints nor flange, or joints but the pose set has no robot.
         """
         poses = self.select(role)
+        for p in poses:
+            if p.joints is None and p.flange is None:
+                raise PoseSetFormatError(f"pose {p.label}: it has neither joints nor a flange pose")
         T = np.empty((len(poses), 4, 4))
         joint_rows = [i for i, p in enumerate(poses) if p.flange is None]
         for i, p in enumerate(poses):

@@ -256,3 +256,10 @@ def test_shipped_paper_table2_loads_as_printed():
     ps = load_poseset(resource_path("posesets", "paper-table2.tcfposes.json"))
     assert [p.role for p in ps.poses] == ["tcp"] * 4 + ["orient-origin", "orient-x", "orient-z"]
     assert_allclose(np.degrees(ps.poses[6].joints), [2.981, 1.409, -2.907, -1.150, -0.176, 2.715])
+
+
+def test_flange_poses_of_incomplete_built_poses():
+    with pytest.raises(PoseSetFormatError, match="pose A: it has neither joints nor"):
+        PoseSet(poses=[Pose("A")], robot=ROBOT).flange_poses()
+    with pytest.raises(PoseSetFormatError, match="pose B: joint values need a robot"):
+        PoseSet(poses=[Pose("B", joints=np.zeros(6))]).flange_poses()
