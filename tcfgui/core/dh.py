@@ -394,10 +394,10 @@ def _exact_cos_sin(angle: float) -> tuple[float, float]:
 
 
 def _check_point(p: ArrayLike) -> list[float]:
-    p = np.asarray(p, dtype=float)
-    if p.shape != (3,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"tool point must be 3 finite numbers (mm), got shape {p.shape}")
-    return p.tolist()
+    values = np.ravel(p).tolist() if np.ndim(p) == 1 else None
+    if values is None or len(values) != 3 or not all(map(math.isfinite, values)):
+        raise ValueError(f"tool point must be 3 finite numbers (mm), got {p!r}")
+    return [float(v) for v in values]
 
 
 def _frozen_transform(value: ArrayLike, what: str) -> FloatArray:

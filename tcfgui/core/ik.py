@@ -41,6 +41,8 @@ ROTATION_TOLERANCE_RAD = 1e-10
 JOG_ITERATIONS = 12
 #: Largest joint change of one Newton iteration (rad); beyond it the linearisation is void.
 MAX_NEWTON_STEP_RAD = 0.5
+#: Scaled pose error below which a Newton iteration reuses the previous Jacobian.
+CHORD_ERROR = 1e-5
 #: Damping λ (scaled, dimensionless) along near-singular directions of a Newton step.
 SINGULAR_DAMPING = 1e-4
 #: Largest joint change of one Levenberg–Marquardt iteration of :func:`solve_ik` (rad).
@@ -208,23 +210,28 @@ def solve_ik(
         raise ValueError(f"target pose must be a finite 4x4 transform, got {T_target.shape}")
     R_t, p_t = T_target[:3, :3], T_target[:3, 3]
     q = np.clip(_check_joints(q_seed), robot.q_min, robot.q_max)
-    e, J = problem.error_and_jacobian(q, R_t, p_t)
-    cost, damping, evaluations = float(e @ e), 1e-3, 1
+
+    def evaluate(q: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        e, J = problem.error_and_jacobian(q, R_t, p_t)
+        e_scaled, J_scaled = problem.scaled(e, J)
+        return e, e_scaled, J_scaled, float(e_scaled @ e_scaled)
+
+    e, e_s, J_s, cost = evaluate(q)
+    damping, evaluations = 1e-3, 1
     for _ in range(max_iterations):
         if problem.reached(e) or damping >= MAX_IK_DAMPING:  # reached, or no more progress
             break
-        step = _levenberg_marquardt_step(J, e, damping)
+        step = _levenberg_marquardt_step(J_s, e_s, damping)
         # Joints at a limit that the step pushes further out stay there; the others solve
         # the problem without them (their Jacobian columns removed).
         blocked = ((q >= robot.q_max) & (step > 0)) | ((q <= robot.q_min) & (step < 0))
         if blocked.any():
-            step = _levenberg_marquardt_step(np.where(blocked, 0.0, J), e, damping)
+            step = _levenberg_marquardt_step(np.where(blocked, 0.0, J_s), e_s, damping)
         q_try = np.clip(q + step, robot.q_min, robot.q_max)
-        e_try, J_try = problem.error_and_jacobian(q_try, R_t, p_t)
+        trial = evaluate(q_try)
         evaluations += 1
-        cost_try = float(e_try @ e_try)
-        if cost_try < cost:
-            q, e, J, cost = q_try, e_try, J_try, cost_try
+        if trial[3] < cost:
+            q, (e, e_s, J_s, cost) = q_try, trial
             damping = max(damping / 3.0, 1e-12)
         else:
             damping = min(damping * 4.0, MAX_IK_DAMPING)
@@ -243,8 +250,9 @@ class _Problem:
     def __init__(self, robot: Robot, T_flange_tool: ArrayLike | None):
         self.robot = robot
         self.length = characteristic_length_mm(robot)
+        self.weights = np.array([1 / self.length] * 3 + [1.0] * 3)
         self._last_key: bytes | None = None
-        self._last: tuple[FloatArray, FloatArray] = (np.eye(4), np.zeros((6, 6)))
+        self._last: tuple[FloatArray, FloatArray | None] = (np.eye(4), None)
         if T_flange_tool is None:
             self.T_ft = None
             self.p_ft = None
@@ -252,7 +260,7 @@ class _Problem:
             self.T_ft = np.asarray(T_flange_tool, dtype=float)
             if self.T_ft.shape != (4, 4) or not np.all(np.isfinite(self.T_ft)):
                 raise ValueError(f"T_flange_tool must be a finite 4x4, got {self.T_ft.shape}")
-            self.p_ft = self.T_ft[:3, 3]
+            self.p_ft = self.T_ft[:3, 3].tolist()
 
     def tcp_and_jacobian(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``T_base_tcp`` (4, 4) and the base-frame Jacobian of the TCP (6, 6).
@@ -260,21 +268,38 @@ class _Problem:
         The last evaluation is remembered: the solvers often ask twice for the same ``q``.
         """
         key = q.tobytes()
-        if key != self._last_key:
+        if key != self._last_key or self._last[1] is None:
             T, J = self.robot.fk_and_jacobian(q, self.p_ft)
             self._last = ((T if self.T_ft is None else T @ self.T_ft), J)
             self._last_key = key
         return self._last
 
+    def tcp(self, q: FloatArray) -> FloatArray:
+        """``T_base_tcp`` (4, 4) alone, cheaper than :meth:`tcp_and_jacobian`."""
+        key = q.tobytes()
+        if key != self._last_key:
+            T = self.robot.fk(q)
+            self._last = ((T if self.T_ft is None else T @ self.T_ft), None)
+            self._last_key = key
+        return self._last[0]
+
+    def error(self, T: FloatArray, R_t: FloatArray, p_t: FloatArray) -> FloatArray:
+        """Pose error ``[mm; rad]`` (6,) from the TCP pose ``T`` to the target."""
+        e = np.empty(6)
+        e[:3] = p_t - T[:3, 3]
+        e[3:] = _rotation_vector(R_t @ T[:3, :3].T)
+        return e
+
     def error_and_jacobian(
         self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
     ) -> tuple[FloatArray, FloatArray]:
-        """Scaled pose error (6,) and scaled Jacobian (6, 6) at ``q``."""
+        """Pose error ``[mm; rad]`` (6,) and Jacobian (6, 6) of the TCP at ``q`` (unscaled)."""
         T, J = self.tcp_and_jacobian(q)
-        e = np.empty(6)
-        e[:3] = (p_t - T[:3, 3]) / self.length
-        e[3:] = _rotation_vector(R_t @ T[:3, :3].T)
-        return e, _scaled(J, self.length)
+        return self.error(T, R_t, p_t), J
+
+    def scaled(self, e: FloatArray, J: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Error and Jacobian with the translational rows divided by ``L``."""
+        return e * self.weights, J * self.weights[:, None]
 
     def reached(
         self,
@@ -282,21 +307,50 @@ class _Problem:
         position_mm: float = POSITION_TOLERANCE_MM,
         rotation_rad: float = ROTATION_TOLERANCE_RAD,
     ) -> bool:
-        """Whether the scaled error ``e`` is within the tolerances (mm, rad)."""
-        position = self.length * math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
+        """Whether the (unscaled) error ``e`` is within the tolerances (mm, rad)."""
+        position = math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
         rotation = math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2)
         return position <= position_mm and rotation <= rotation_rad
 
     def newton(
         self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
     ) -> tuple[FloatArray, int, bool]:
-        """Newton iterations towards a nearby target (limits not applied)."""
+        """Newton iterations towards a nearby target (limits not applied).
+
+        Close to the target (scaled error below :data:`CHORD_ERROR`) the Jacobian barely
+        changes between iterations and is reused: only the pose is evaluated again.
+        """
+        reuse_jacobian = False
         for k in range(1, JOG_ITERATIONS + 1):
-            e, J = self.error_and_jacobian(q, R_t, p_t)
+            if reuse_jacobian:
+                e = self.error(self.tcp(q), R_t, p_t)
+            else:
+                e, J = self.error_and_jacobian(q, R_t, p_t)
             if self.reached(e):
                 return q, k, True
-            q = q + _newton_step(J, e)
+            e_scaled = e * self.weights
+            reuse_jacobian = float(e_scaled @ e_scaled) < CHORD_ERROR**2
+            q = q + self.newton_step(e, J)
         return q, JOG_ITERATIONS, False
+
+    def newton_step(self, e: FloatArray, J: FloatArray) -> FloatArray:
+        """Joint step solving ``J Δq = e``; damped along near-singular directions.
+
+        The plain solve is exact and fast; when ``J`` is (nearly) singular it would ask for a
+        huge step, and the damped solution ``Σ σ_i / (σ_i² + λ²) (u_iᵀ e) v_i`` of the scaled
+        system is used instead.
+        """
+        try:
+            step = np.linalg.solve(J, e)
+            if max(map(abs, step.tolist())) <= MAX_NEWTON_STEP_RAD:
+                return step
+        except np.linalg.LinAlgError:
+            pass
+        e, J = self.scaled(e, J)
+        U, sigma, Vt = np.linalg.svd(J)
+        step = Vt.T @ (sigma / (sigma**2 + SINGULAR_DAMPING**2) * (U.T @ e))
+        largest = float(np.max(np.abs(step)))
+        return step if largest <= MAX_NEWTON_STEP_RAD else step * (MAX_NEWTON_STEP_RAD / largest)
 
     def result(
         self,
@@ -307,7 +361,7 @@ class _Problem:
         limited: tuple[int, ...] = (),
         scale: float = 1.0,
     ) -> IKResult:
-        T = self.tcp_and_jacobian(q)[0]
+        T = self.tcp(q)
         R_t, p_t = target
         return IKResult(
             q=q.copy(),
@@ -319,24 +373,6 @@ class _Problem:
             limited_joints=tuple(limited),
             scale=float(scale),
         )
-
-
-def _newton_step(J: FloatArray, e: FloatArray) -> FloatArray:
-    """Joint step solving ``J Δq = e`` (scaled); damped along near-singular directions.
-
-    The plain solve is exact and fast; when ``J`` is (nearly) singular it would ask for a huge
-    step, and the damped SVD solution ``Σ σ_i / (σ_i² + λ²) (u_iᵀ e) v_i`` is used instead.
-    """
-    try:
-        step = np.linalg.solve(J, e)
-        if max(map(abs, step.tolist())) <= MAX_NEWTON_STEP_RAD:
-            return step
-    except np.linalg.LinAlgError:
-        pass
-    U, sigma, Vt = np.linalg.svd(J)
-    step = Vt.T @ (sigma / (sigma**2 + SINGULAR_DAMPING**2) * (U.T @ e))
-    largest = float(np.max(np.abs(step)))
-    return step if largest <= MAX_NEWTON_STEP_RAD else step * (MAX_NEWTON_STEP_RAD / largest)
 
 
 def _levenberg_marquardt_step(J: FloatArray, e: FloatArray, damping: float) -> FloatArray:
