@@ -9,13 +9,17 @@ the reach): translational rows of the Jacobian and of the error are divided by `
 radian of TCP rotation weighs as much as ``L`` mm of TCP motion. The same scaled Jacobian gives
 :func:`singularity_measure`, its smallest singular value (dimensionless, 0 = singular).
 
-Steps. Both solvers iterate damped least squares on the scaled system,
-``Δq = (JᵀJ + λ² I)⁻¹ Jᵀ e``. A jog step uses a tiny ``λ`` (an almost exact Newton step, so a
-reachable target is met to 1e-10 mm and 1e-10 rad in two or three iterations) and bounds every
-joint's change per step to :data:`MAX_JOINT_STEP_RAD`: near a singularity the Cartesian step is
-shortened (``IKResult.scale`` < 1) instead of letting joints flip. Joint limits are never
-exceeded: a step that would cross one stops at the limit and reports the joint. Full-pose IK is
-Levenberg–Marquardt (``λ`` adapted to the progress) with the joints projected onto their limits.
+Jog steps. Newton iterations on ``J Δq = e`` (a plain solve: exact and fast; along
+near-singular directions damped least squares ``Σ σ_i / (σ_i² + λ²) (u_iᵀ e) v_i`` of the
+scaled system instead), so a reachable target is met to 1e-10 mm and 1e-10 rad in three or four
+iterations; close to the target the last Jacobian is reused. No joint may change by more than
+:data:`MAX_JOINT_STEP_RAD` in one step: near a singularity the Cartesian step is shortened
+(``IKResult.scale`` < 1) instead of letting joints flip. Joint limits are never exceeded: a step
+that would cross one stops at the limit and reports the joint.
+
+Full-pose IK. Levenberg–Marquardt on the scaled system, ``Δq = (JᵀJ + λ I)⁻¹ Jᵀ e`` with ``λ``
+adapted to the progress; joints are kept within their limits (a joint at a limit that the step
+pushes outwards is held there and the others solve without it).
 Expected failures are results (``success=False`` with a plain-words ``reason``), not exceptions.
 """
 
@@ -167,13 +171,20 @@ def jog_cartesian(
     limited, fraction = _limit_fraction(robot, q0, q_new)
     if limited:
         reason = _limit_reason(robot, limited, q_new)
+        q_part = q0 + fraction * (q_new - q0)  # within the limits by construction
         if fraction > 0:
-            q_new, used, _ = problem.newton(q0, *target(scale * fraction))
+            q_exact, used, reached = problem.newton(q0, *target(scale * fraction))
             evaluations += used
-        q_new = np.clip(q_new, robot.q_min, robot.q_max) if fraction > 0 else q0
-        return problem.result(q_new, full, evaluations, reason, limited, scale * fraction)
+            q_part = np.clip(q_exact, robot.q_min, robot.q_max) if reached else q_part
+        return problem.result(q_part, full, evaluations, reason, limited, scale * fraction)
     if scale < 1.0:
-        reason = f"{_singularity_name(robot, q_new)}: step slowed to {100 * scale:.0f} %"
+        if singularity_measure(robot, q_new) < SINGULAR_MEASURE:
+            reason = f"{_singularity_name(robot, q_new)}: step slowed to {100 * scale:.0f} %"
+        else:
+            reason = (
+                f"step too large for one move (at most {math.degrees(MAX_JOINT_STEP_RAD):.0f}° "
+                f"per joint): took {100 * scale:.0f} %"
+            )
         return problem.result(q_new, full, evaluations, reason, scale=scale)
     return problem.result(q_new, full, evaluations, "")
 

@@ -92,6 +92,19 @@ def test_zero_jog_is_a_no_op():
     assert_allclose(result.q, q, atol=0)
 
 
+def test_a_large_jog_step_is_shortened_to_the_joint_bound():
+    q = np.radians([10, 30, 40, 20, 50, -30])
+    result = jog_cartesian(RX90, q, [200, 0, 0, 0, 0, 0])
+    assert not result.success
+    assert 0 < result.scale < 0.5
+    assert "step too large for one move (at most 5° per joint)" in result.reason
+    assert np.max(np.abs(result.q - q)) <= MAX_JOINT_STEP_RAD + 1e-9
+    # What was taken is exactly that fraction of the straight-line step.
+    moved = RX90.fk(result.q)[:3, 3] - RX90.fk(q)[:3, 3]
+    assert_allclose(moved, [200 * result.scale, 0, 0], atol=1e-9)
+    assert result.position_error_mm == pytest.approx(200 * (1 - result.scale), abs=1e-9)
+
+
 def test_jog_into_a_joint_limit_stops_there_and_names_the_joint():
     q = np.radians([159.5, 20, 30, 0, 40, 0])  # joint 1 allows -160..+160 deg
     # Translate the flange along the direction joint 1 moves it, so joint 1 must cross +160°.
