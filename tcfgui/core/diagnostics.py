@@ -191,7 +191,7 @@ def check_position_poses(T_base_flange_all: ArrayLike) -> PositionDiversity:
             reason="too-few-poses",
             details={"n_poses": n, "minimum": MIN_TOUCHES},
         )
-    R = T[:, :3, :3]
+    R = np.ascontiguousarray(T[:, :3, :3])
     max_angle, pair = orientation_spread(R)
     if max_angle < MIN_SPREAD_RAD:
         raise DegeneratePoseSetError(

@@ -21,10 +21,11 @@ Methods
     Tolerates blundered touches (captured before the tip reached the point):
     least median of squares over pivot fits of three-pose subsets (all subsets up
     to :data:`EXHAUSTIVE_MAX_POSES` poses, else :data:`RANDOM_SUBSETS` seeded
-    random ones), then pivot refits on the poses whose residual is within
-    :data:`INLIER_SIGMAS` noise standard deviations (at least
-    :data:`INLIER_MIN_THRESHOLD_MM`), repeated until the set is stable. At least
-    :data:`~tcfgui.core.diagnostics.MIN_TOUCHES` poses and more than half are kept.
+    random ones) ranks the poses; a pivot fit of the best half (at least
+    :data:`~tcfgui.core.diagnostics.MIN_TOUCHES`) is then refitted on every pose
+    whose residual passes an F test against the fit's own noise estimate (a good
+    touch is rejected with probability :data:`REJECTION_PROBABILITY`; residuals
+    below :data:`INLIER_MIN_THRESHOLD_MM` always pass), until the set is stable.
 
 Quality figures (all methods): per-pose residuals ``|R_i p + e_i - X|``, their
 mean, RMS and max (over the poses used), the standard deviation of each TCP
@@ -44,6 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.special import fdtri
 
 from tcfgui.core.diagnostics import MIN_TOUCHES, check_position_poses
 from tcfgui.core.errors import DegeneratePoseSetError, InputError
@@ -61,9 +63,8 @@ RANDOM_SUBSETS = 300
 MEDIAN_SAMPLE = 1000
 #: More rejected poses than this are reported in one warning.
 MAX_REJECTION_WARNINGS = 5
-#: A pose is kept while its residual is within this many noise standard deviations
-#: (per axis); 4.03 is the 99.9 % point of the length of a 3-D Gaussian vector.
-INLIER_SIGMAS = 4.03
+#: Probability that the robust method rejects a good touch (per pose and refit).
+REJECTION_PROBABILITY = 1e-3
 #: Residuals below this are never called blunders (mm): hand touches are not better.
 INLIER_MIN_THRESHOLD_MM = 0.05
 #: Leave-one-out shifts neglect leverages below this bound (relative error of the shift).
@@ -72,8 +73,6 @@ LEVERAGE_NEGLIGIBLE = 1e-3
 WARN_RMS_MM = 1.0
 #: Leave-one-out TCP shift above which a warning is given (mm).
 WARN_LOO_SHIFT_MM = 1.0
-#: Median of the length of a 3-D standard Gaussian vector (scales a median residual to sigma).
-_CHI3_MEDIAN = 1.5382
 
 
 @dataclass(frozen=True)
@@ -153,6 +152,7 @@ class _Fit:
     loo: FloatArray  # (N,)
     used: NDArray[np.bool_]  # (N,) poses in the final fit
     residuals: FloatArray  # (N,) |R_i p + e_i - X| for every pose
+    noise_var: float  # s², mm² per axis, from the residuals of the method's own system
 
 
 def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> PositionResult:
@@ -253,14 +253,16 @@ def _fit_pivot(R: FloatArray, e: FloatArray) -> _Fit:
     p = p0 + delta
     r = (r + C @ delta).reshape(n, 3)
     r2 = (r * r) @ np.ones(3)  # squared residual of each pose (a matrix product is fastest)
+    s2 = float(np.sum(r2) / (3 * n - 6))
     return _Fit(
         p=p,
         X=Rm @ p + em,
-        covariance=np.sum(r2) / (3 * n - 6) * S_inv,
+        covariance=s2 * S_inv,
         singular_values=np.sqrt(np.clip(np.linalg.eigvalsh(S)[::-1], 0.0, None)),
         loo=_leave_one_out(C.reshape(n, 3, 3), r, S_inv, 1.0 - 1.0 / n),
         used=np.ones(n, dtype=bool),
         residuals=np.sqrt(r2),
+        noise_var=s2,
     )
 
 
@@ -283,6 +285,7 @@ def _fit_paper(R: FloatArray, e: FloatArray) -> _Fit:
         loo=loo,
         used=np.ones(n, dtype=bool),
         residuals=np.linalg.norm(R @ p + e - X, axis=1),
+        noise_var=float(s2),
     )
 
 
@@ -342,32 +345,28 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
     """Least median of squares over three-pose subsets, then pivot refits (module docstring)."""
     n = len(R)
     keep_min = max(MIN_TOUCHES, n // 2 + 1)
-    p, X = _best_subset_fit(R, e)
-    used, forced = _inliers(R, e, p, X, 1.0, keep_min)
-    for _ in range(10):
+    subset = np.zeros(n, dtype=bool)
+    subset[_best_subset(R, e)] = True
+    subset_fit = _fit_pivot(R[subset], e[subset])
+    residuals = np.linalg.norm(R @ subset_fit.p + e - subset_fit.X, axis=1)
+    used = np.zeros(n, dtype=bool)
+    used[np.argsort(residuals)[:keep_min]] = True
+    for _ in range(20):
         fit = _fit_pivot(R[used], e[used])
-        new, forced_now = _inliers(R, e, fit.p, fit.X, _dof_factor(used.sum()), keep_min)
-        forced |= forced_now
+        new, forced = _inliers(R, e, used, fit, keep_min)
         if np.array_equal(new, used):
             break
         used = new
     fit = _fit_pivot(R[used], e[used])
+    if n <= keep_min:  # nothing can be rejected: judge by the best three-pose fit instead
+        forced = ~_inliers(R, e, subset, subset_fit, 0)[0]
     residuals = fit.residuals if used.all() else np.linalg.norm(R @ fit.p + e - fit.X, axis=1)
-    rejected = np.flatnonzero(~used)
-    if len(rejected) <= MAX_REJECTION_WARNINGS:
-        for i in rejected:
-            warnings.append(f"pose {i + 1} rejected: {residuals[i]:.1f} mm from the others")
-    else:
+    _warn_rejected(np.flatnonzero(~used), residuals, warnings)
+    kept_bad = np.flatnonzero(used & forced)
+    if len(kept_bad):
         warnings.append(
-            f"{len(rejected)} poses rejected, {residuals[rejected].min():.1f} to "
-            f"{residuals[rejected].max():.1f} mm from the others (see the rejected list)"
-        )
-    kept_bad = used & forced
-    if kept_bad.any():
-        warnings.append(
-            f"robust: {_pose_list(np.flatnonzero(kept_bad))} also look like bad touches "
-            f"(up to {residuals[kept_bad].max():.1f} mm off), but at least {keep_min} of the "
-            f"{n} poses must be kept: capture more touches"
+            f"robust: {_pose_list(kept_bad)} look like bad touches, but at least {keep_min} of "
+            f"the {n} poses must be kept: capture more touches"
         )
     if not used.all():
         try:
@@ -380,11 +379,24 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
             ) from err
     loo = np.zeros(n)
     loo[used] = fit.loo
-    return _Fit(fit.p, fit.X, fit.covariance, fit.singular_values, loo, used, residuals)
+    return _Fit(
+        fit.p, fit.X, fit.covariance, fit.singular_values, loo, used, residuals, fit.noise_var
+    )
 
 
-def _best_subset_fit(R: FloatArray, e: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The pivot fit of three poses with the least median residual.
+def _warn_rejected(rejected: NDArray[np.intp], residuals: FloatArray, warnings: list[str]) -> None:
+    if len(rejected) <= MAX_REJECTION_WARNINGS:
+        for i in rejected:
+            warnings.append(f"pose {i + 1} rejected: {residuals[i]:.1f} mm from the others")
+    else:
+        warnings.append(
+            f"{len(rejected)} poses rejected, {residuals[rejected].min():.1f} to "
+            f"{residuals[rejected].max():.1f} mm from the others (see the rejected list)"
+        )
+
+
+def _best_subset(R: FloatArray, e: FloatArray) -> NDArray[np.intp]:
+    """The three poses whose pivot fit has the least median residual.
 
     The median is taken over all poses, or over :data:`MEDIAN_SAMPLE` seeded
     random ones for more.
@@ -394,7 +406,9 @@ def _best_subset_fit(R: FloatArray, e: FloatArray) -> tuple[FloatArray, FloatArr
     if n <= EXHAUSTIVE_MAX_POSES:
         subsets = np.array(list(itertools.combinations(range(n), 3)))
     else:
-        subsets = np.array([rng.choice(n, 3, replace=False) for _ in range(RANDOM_SUBSETS)])
+        draws = rng.integers(0, n, (2 * RANDOM_SUBSETS, 3))
+        distinct = (draws[:, 0] != draws[:, 1]) & (draws[:, 1] != draws[:, 2])
+        subsets = draws[distinct & (draws[:, 0] != draws[:, 2])][:RANDOM_SUBSETS]
     Rs, es = R[subsets], e[subsets]  # (H, 3, 3, 3), (H, 3, 3)
     Rm, em = Rs.mean(axis=1), es.mean(axis=1)
     G = 3.0 * (np.eye(3) - np.swapaxes(Rm, 1, 2) @ Rm)
@@ -406,33 +420,39 @@ def _best_subset_fit(R: FloatArray, e: FloatArray) -> tuple[FloatArray, FloatArr
         sample = np.sort(rng.choice(n, MEDIAN_SAMPLE, replace=False))
     tips = np.einsum("nij,hj->hni", R[sample], p) + e[sample]  # (H, n, 3)
     medians = np.median(np.linalg.norm(tips - X[:, None], axis=2), axis=1)
-    best = int(np.argmin(medians))
-    return p[best], X[best]
+    return subsets[int(np.argmin(medians))]
 
 
 def _inliers(
-    R: FloatArray, e: FloatArray, p: FloatArray, X: FloatArray, dof_factor: float, keep_min: int
+    R: FloatArray, e: FloatArray, used: NDArray[np.bool_], fit: _Fit, keep_min: int
 ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """Poses within the noise threshold of the fit (p, X), and those kept beyond it.
+    """Poses consistent with a pivot fit of the poses ``used``, and those kept beyond it.
 
-    The noise sigma is estimated from the median residual, times ``dof_factor``
-    to undo the shrinking of the residuals of the poses the fit used. When fewer
-    than ``keep_min`` poses are within the threshold, the ``keep_min`` best are
-    used; the second mask marks those beyond the threshold.
+    Each residual is standardised by its own covariance ``s² (I ± H_i)`` (minus
+    for the poses in the fit, plus for the others, whose residual is a
+    prediction), ``H_i = I/n + C_i S⁻¹ C_iᵀ`` with ``C_i = R_i - Rm`` of the fit;
+    ``r_iᵀ (I ± H_i)⁻¹ r_i / (3 s²)`` is then tested against F(3, 3n - 6). When
+    fewer than ``keep_min`` poses pass, the ``keep_min`` most consistent are
+    used; the second mask marks those that did not pass.
     """
-    residuals = np.linalg.norm(R @ p + e - X, axis=1)
-    sigma = dof_factor * np.median(residuals) / _CHI3_MEDIAN
-    within = residuals <= max(INLIER_SIGMAS * sigma, INLIER_MIN_THRESHOLD_MM)
+    n_fit = int(used.sum())
+    r = R @ fit.p + e - fit.X
+    C = R - R[used].mean(axis=0)
+    S_inv = np.linalg.inv(np.einsum("kji,kjl->il", C[used], C[used]))
+    H = np.eye(3) / n_fit + C @ S_inv @ np.swapaxes(C, 1, 2)
+    V = np.eye(3) + np.where(used[:, None, None], -H, H)
+    singular = np.linalg.det(V) < 1e-9  # a pose the fit cannot do without: not testable
+    V[singular] = np.eye(3)
+    d2 = np.einsum("ni,ni->n", r, np.linalg.solve(V, r[..., None])[..., 0])
+    d2[singular] = 0.0
+    limit = 3.0 * fdtri(3, 3 * n_fit - 6, 1.0 - REJECTION_PROBABILITY)
+    within = (d2 <= limit * fit.noise_var) | (np.linalg.norm(r, axis=1) <= INLIER_MIN_THRESHOLD_MM)
     if within.sum() >= keep_min:
         return within, np.zeros(len(R), dtype=bool)
-    used = np.zeros(len(R), dtype=bool)
-    used[np.argsort(residuals)[:keep_min]] = True
-    return used, used & ~within
-
-
-def _dof_factor(n_used: int) -> float:
-    """``sqrt(3n / (3n - 6))``: residuals of a pivot fit on n poses are that much too small."""
-    return float(np.sqrt(3 * n_used / (3 * n_used - 6)))
+    ratio = d2 / max(fit.noise_var, np.finfo(float).tiny)
+    chosen = np.zeros(len(R), dtype=bool)
+    chosen[np.argsort(np.where(within, -1.0, ratio), kind="stable")[:keep_min]] = True
+    return chosen, chosen & ~within
 
 
 def _pose_list(indices: NDArray[np.intp]) -> str:

@@ -204,3 +204,17 @@ def test_degenerate_poses_are_refused_before_solving():
     with pytest.raises(DegeneratePoseSetError, match="got 3") as info:
         solve_position(T[:3], "paper")
     assert info.value.reason == "too-few-poses"
+
+
+def test_robust_rarely_rejects_a_clean_touch_and_finds_a_blunder_among_few():
+    rejected, found = 0, 0
+    for seed in range(40):
+        rng = np.random.default_rng(100 + seed)
+        n = int(rng.integers(5, 11))
+        T = touch_poses(well_spread_rotations(rng, n), noise_mm=0.3, rng=rng)
+        rejected += len(solve_position(T, "robust").rejected)
+        k = int(rng.integers(n))
+        T[k, :3, 3] += 10.0 * np.array([0.8, 0.0, -0.6])
+        found += solve_position(T, "robust").rejected == (k,)
+    assert rejected <= 2
+    assert found >= 38
