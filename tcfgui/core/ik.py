@@ -141,7 +141,7 @@ def jog_cartesian(
     problem = _Problem(robot, T_flange_tool)
     q0 = _check_joints(q)
     delta = np.asarray(delta, dtype=float)
-    if delta.shape != (6,) or not np.all(np.isfinite(delta)):
+    if delta.shape != (6,) or not _all_finite(delta):
         raise ValueError(f"jog delta must be 6 finite numbers, got shape {delta.shape}")
     T0 = problem.tcp_and_jacobian(q0)[0]
 
@@ -158,7 +158,7 @@ def jog_cartesian(
     while scale >= MIN_SCALE:
         q_new, used, reached = problem.newton(q0, *(full if scale == 1.0 else target(scale)))
         evaluations += used
-        step = float(np.max(np.abs(q_new - q0)))
+        step = _largest_abs(q_new - q0)
         if reached and step <= MAX_JOINT_STEP_RAD * (1 + 1e-9):
             break
         # Too far for one step (near a singularity) or not reached: shorten the step.
@@ -217,7 +217,7 @@ def solve_ik(
     """
     problem = _Problem(robot, T_flange_tool)
     T_target = np.asarray(T_base_target, dtype=float)
-    if T_target.shape != (4, 4) or not np.all(np.isfinite(T_target)):
+    if T_target.shape != (4, 4) or not _all_finite(T_target):
         raise ValueError(f"target pose must be a finite 4x4 transform, got {T_target.shape}")
     R_t, p_t = T_target[:3, :3], T_target[:3, 3]
     q = np.clip(_check_joints(q_seed), robot.q_min, robot.q_max)
@@ -269,7 +269,7 @@ class _Problem:
             self.p_ft = None
         else:
             self.T_ft = np.asarray(T_flange_tool, dtype=float)
-            if self.T_ft.shape != (4, 4) or not np.all(np.isfinite(self.T_ft)):
+            if self.T_ft.shape != (4, 4) or not _all_finite(self.T_ft):
                 raise ValueError(f"T_flange_tool must be a finite 4x4, got {self.T_ft.shape}")
             self.p_ft = self.T_ft[:3, 3].tolist()
 
@@ -296,10 +296,7 @@ class _Problem:
 
     def error(self, T: FloatArray, R_t: FloatArray, p_t: FloatArray) -> FloatArray:
         """Pose error ``[mm; rad]`` (6,) from the TCP pose ``T`` to the target."""
-        e = np.empty(6)
-        e[:3] = p_t - T[:3, 3]
-        e[3:] = _rotation_vector(R_t @ T[:3, :3].T)
-        return e
+        return np.array((p_t - T[:3, 3]).tolist() + _rotation_vector(R_t @ T[:3, :3].T))
 
     def error_and_jacobian(
         self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
@@ -353,14 +350,14 @@ class _Problem:
         """
         try:
             step = np.linalg.solve(J, e)
-            if max(map(abs, step.tolist())) <= MAX_NEWTON_STEP_RAD:
+            if _largest_abs(step) <= MAX_NEWTON_STEP_RAD:
                 return step
         except np.linalg.LinAlgError:
             pass
         e, J = self.scaled(e, J)
         U, sigma, Vt = np.linalg.svd(J)
         step = Vt.T @ (sigma / (sigma**2 + SINGULAR_DAMPING**2) * (U.T @ e))
-        largest = float(np.max(np.abs(step)))
+        largest = _largest_abs(step)
         return step if largest <= MAX_NEWTON_STEP_RAD else step * (MAX_NEWTON_STEP_RAD / largest)
 
     def result(
@@ -372,14 +369,13 @@ class _Problem:
         limited: tuple[int, ...] = (),
         scale: float = 1.0,
     ) -> IKResult:
-        T = self.tcp(q)
-        R_t, p_t = target
+        e = self.error(self.tcp(q), *target)
         return IKResult(
             q=q.copy(),
             success=not reason,
             iterations=iterations,
-            position_error_mm=float(np.linalg.norm(p_t - T[:3, 3])),
-            rotation_error_rad=float(np.linalg.norm(_rotation_vector(R_t @ T[:3, :3].T))),
+            position_error_mm=math.hypot(e[0], e[1], e[2]),
+            rotation_error_rad=math.hypot(e[3], e[4], e[5]),
             reason=reason,
             limited_joints=tuple(limited),
             scale=float(scale),
@@ -389,13 +385,21 @@ class _Problem:
 def _levenberg_marquardt_step(J: FloatArray, e: FloatArray, damping: float) -> FloatArray:
     """``(JᵀJ + damping I)⁻¹ Jᵀ e``, shortened to at most :data:`MAX_IK_STEP_RAD` per joint."""
     step = np.linalg.solve(J.T @ J + damping * np.eye(6), J.T @ e)
-    largest = float(np.max(np.abs(step)))
+    largest = _largest_abs(step)
     return step if largest <= MAX_IK_STEP_RAD else step * (MAX_IK_STEP_RAD / largest)
+
+
+def _all_finite(a: FloatArray) -> bool:
+    return all(map(math.isfinite, a.ravel().tolist()))
+
+
+def _largest_abs(a: FloatArray) -> float:
+    return max(map(abs, a.tolist()))
 
 
 def _check_joints(q: ArrayLike) -> FloatArray:
     q = np.array(q, dtype=float)
-    if q.shape != (6,) or not np.all(np.isfinite(q)):
+    if q.shape != (6,) or not _all_finite(q):
         raise ValueError(f"joint values must be 6 finite numbers (rad), got shape {q.shape}")
     return q
 
@@ -406,7 +410,7 @@ def _scaled(J: FloatArray, length: float) -> FloatArray:
     return J
 
 
-def _rotation_vector(R: FloatArray) -> FloatArray:
+def _rotation_vector(R: FloatArray) -> list[float]:
     """Rotation vector (rad) of a rotation matrix; a fast closed form below 90°.
 
     ``Rotation.from_matrix(...).as_rotvec()`` costs about 50 µs, too much inside the jog loop,
@@ -417,9 +421,9 @@ def _rotation_vector(R: FloatArray) -> FloatArray:
     sin_angle = math.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
     cos_angle = 0.5 * (r00 + r11 + r22 - 1.0)
     if cos_angle < 0.0:
-        return Rotation.from_matrix(R).as_rotvec()
+        return Rotation.from_matrix(R).as_rotvec().tolist()
     factor = 1.0 if sin_angle < 1e-12 else math.atan2(sin_angle, cos_angle) / sin_angle
-    return np.array(s) * factor
+    return [factor * s[0], factor * s[1], factor * s[2]]
 
 
 def _limit_fraction(robot: Robot, q0: FloatArray, q1: FloatArray) -> tuple[tuple[int, ...], float]:
