@@ -405,11 +405,10 @@ def _pose_problem(T: FloatArray) -> tuple[int, str] | None:
     """The first pose of ``T`` (n, 4, 4) that is not finite or not rigid, and why."""
     # Entry by entry as length-n vectors: for 10^5 poses this is about ten times
     # faster than batched 3x3 products (transforms.orthonormality_error, np.linalg.det).
-    entries = np.ascontiguousarray(T.reshape(len(T), 16).T)
-    finite = np.isfinite(entries).all(axis=0)
-    if not finite.all():
-        return _first(~finite), "has a non-finite entry"
-    cols = [[entries[4 * i + j] for i in range(3)] for j in range(3)]  # cols[j][i] = R[:, i, j]
+    if not np.isfinite(T).all():
+        return _first(~np.isfinite(T).all(axis=(1, 2))), "has a non-finite entry"
+    entries = np.ascontiguousarray(np.moveaxis(T[:, :3, :3], 0, -1))  # (3, 3, n)
+    cols = [[entries[i, j] for i in range(3)] for j in range(3)]  # cols[j][i] = R[:, i, j]
     error = np.zeros(len(T))
     for j in range(3):
         for k in range(j, 3):

@@ -9,9 +9,12 @@ Methods
     ``p`` and ``X`` together, ``[R_i  -I] [p; X] = -e_i`` for all N poses. For a
     given ``p`` the best ``X`` is the mean tip ``Rm p + em`` (``Rm``, ``em``: mean
     rotation matrix and mean flange position), which leaves the centred 3N x 3
-    system ``(R_i - Rm) p = -(e_i - em)``, solved by least squares (QR). With
-    isotropic touch noise this is the maximum-likelihood estimate; its covariance
-    is ``s² (AᵀA)⁻¹`` (p-block), ``s² = sum |r_i|² / (3N - 6)``.
+    system ``(R_i - Rm) p = -(e_i - em)``, solved through its 3x3 normal equations
+    with one step of iterative refinement (as accurate as QR here, since the
+    diagnostics keep its condition number below about 12, and linear in N with
+    no 3N x 6 matrix). With isotropic touch noise this is the maximum-likelihood
+    estimate; its covariance is the p-block of ``s² (AᵀA)⁻¹``,
+    ``s² = sum |r_i|² / (3N - 6)``.
 ``paper``
     The seed paper's eqs. 8-12: differences to pose 1, ``(R_i - R_1) p = e_1 - e_i``
     (i = 2..N), least squares; ``X`` is then the mean tip. Its covariance uses its
@@ -364,8 +367,9 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
     _warn_rejected(np.flatnonzero(~used), residuals, warnings)
     kept_bad = np.flatnonzero(used & forced)
     if len(kept_bad):
+        looks = "looks like a bad touch" if len(kept_bad) == 1 else "look like bad touches"
         warnings.append(
-            f"robust: {_pose_list(kept_bad)} look like bad touches, but at least {keep_min} of "
+            f"robust: {_pose_list(kept_bad)} {looks}, but at least {keep_min} of "
             f"the {n} poses must be kept: capture more touches"
         )
     if not used.all():
