@@ -55,9 +55,10 @@ def test_noise_free_poses_give_the_tool_exactly(seed, n, p, method):
     assert result.warnings == ()
 
 
-@pytest.mark.parametrize("method", ["pivot", "robust"])
-def test_pose_order_does_not_matter(method):
-    rng = np.random.default_rng(3)
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), method=st.sampled_from(["pivot", "robust"]))
+def test_pose_order_does_not_matter(seed, method):
+    rng = np.random.default_rng(seed)
     T = touch_poses(well_spread_rotations(rng, 9), noise_mm=0.3, rng=rng)
     order = rng.permutation(9)
     a, b = solve_position(T, method), solve_position(T[order], method)
@@ -218,3 +219,13 @@ def test_robust_rarely_rejects_a_clean_touch_and_finds_a_blunder_among_few():
         found += solve_position(T, "robust").rejected == (k,)
     assert rejected <= 2
     assert found >= 38
+
+
+def test_robust_with_many_poses_samples_subsets_and_rejects_two_blunders():
+    rng = np.random.default_rng(15)
+    T = touch_poses(Rotation.random(200, random_state=rng).as_matrix(), noise_mm=0.2, rng=rng)
+    T[17, :3, 3] += [0.0, 0.0, 6.0]
+    T[150, :3, 3] += [-9.0, 0.0, 0.0]
+    result = solve_position(T, "robust")
+    assert {17, 150} <= set(result.rejected) and len(result.rejected) <= 3
+    assert np.linalg.norm(result.tcp_mm - P_TRUE) < 0.2
