@@ -117,6 +117,11 @@ def solve_orientation(
         raise InputError(
             f"orientation method: expected one of {', '.join(METHODS)}, got {method!r}"
         )
+    if T_x is None:
+        raise InputError(
+            "orient-x pose: expected a 4x4 flange pose, got nothing "
+            "(without it use solve_orientation_z_only)"
+        )
     moves = check_orientation_poses(T_origin, T_x, T_z, p_flange_tcp)
     x = moves.x_move_mm / np.linalg.norm(moves.x_move_mm)
     z = moves.z_move_mm / np.linalg.norm(moves.z_move_mm)

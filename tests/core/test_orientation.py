@@ -140,6 +140,8 @@ def test_bad_input_is_an_input_error():
         solve_orientation(*T, [0.0, np.nan, 1.0])
     with pytest.raises(InputError, match="orient-x pose: expected a 4x4 flange pose"):
         solve_orientation(T[0], T[1][:3], T[2], p)
+    with pytest.raises(InputError, match="got nothing .without it use solve_orientation_z_only"):
+        solve_orientation(T[0], None, T[2], p)
 
 
 def test_short_moves_are_refused():
