@@ -1,0 +1,382 @@
+"""The pendant's main window: wires the jog panel, 3D view, pose table and results together.
+
+Layout: jog panel on the left, the 3D cell view in the middle (with its view toolbar), the
+captured poses above the results on the right, and a status line with the TCP pose. The window
+owns the menus (File, Edit, Robot, View), the undo stack and the unsaved-changes prompt; the
+panels own their widgets and talk to the :class:`SessionController`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QSettings, Qt
+from PySide6.QtGui import QAction, QKeySequence, QUndoStack
+from PySide6.QtWidgets import (
+    QComboBox,
+    QFileDialog,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QScrollArea,
+    QSplitter,
+    QToolBar,
+    QVBoxLayout,
+    QWidget,
+)
+
+from tcfgui.core.errors import InputError
+from tcfgui.core.exports import pose_in_vendor_convention
+from tcfgui.core.robot_io import builtin_robot_names, load_robot
+from tcfgui.ui.export_dialog import ExportDialog
+from tcfgui.ui.jog_panel import JogPanel
+from tcfgui.ui.pose_table import PoseTablePanel
+from tcfgui.ui.results_panel import ResultsPanel
+from tcfgui.ui.scene3d import Scene3D
+from tcfgui.ui.session_controller import SessionController
+
+POSESET_FILTER = "Pose sets (*.tcfposes.json *.json);;All files (*)"
+ROBOT_FILTER = "Robot files (*.json);;All files (*)"
+RECENT_KEY, MAX_RECENT = "recent_files", 8
+MAGNIFICATIONS = (1, 10, 100, 1000, 10000)
+DEFAULT_SIZE = (1500, 950)
+
+
+class MainWindow(QMainWindow):
+    """The teach-pendant window (see the module docstring).
+
+    Parameters
+    ----------
+    controller : SessionController, optional
+        A new one on the default cell when omitted.
+    settings : QSettings, optional
+        Where the recent-files list lives; tests pass a temporary one.
+    use_opengl : bool or None
+        Passed to :class:`Scene3D` (None: probe the display).
+    """
+
+    def __init__(
+        self,
+        controller: SessionController | None = None,
+        settings: QSettings | None = None,
+        use_opengl: bool | None = None,
+    ) -> None:
+        super().__init__()
+        self.controller = controller if controller is not None else SessionController()
+        self.settings = settings if settings is not None else QSettings("tcfgui", "tcfgui")
+        self.undo_stack = QUndoStack(self)
+        self.jog_panel = JogPanel(self.controller)
+        self.scene = Scene3D(use_opengl=use_opengl)
+        self.pose_panel = PoseTablePanel(self.controller, self.undo_stack)
+        self.results_panel = ResultsPanel(self.controller)
+        self._build_layout()
+        self._build_status_line()
+        self._build_menus()
+        self._connect()
+        self._on_controller_session_replaced()
+        self.resize(*DEFAULT_SIZE)
+
+    # -- building ------------------------------------------------------------------------
+
+    def _build_layout(self) -> None:
+        jog_scroll = QScrollArea()
+        jog_scroll.setWidget(self.jog_panel)
+        jog_scroll.setWidgetResizable(True)
+        jog_scroll.setMinimumWidth(self.jog_panel.sizeHint().width() + 20)
+        right = QSplitter(Qt.Orientation.Vertical)
+        right.addWidget(_titled("Captured poses", self.pose_panel))
+        right.addWidget(_titled("Identified tool", self.results_panel))
+        right.setSizes([380, 520])
+        splitter = QSplitter(Qt.Orientation.Horizontal)
+        splitter.addWidget(jog_scroll)
+        splitter.addWidget(self._build_view_area())
+        splitter.addWidget(right)
+        splitter.setStretchFactor(1, 1)
+        splitter.setSizes([330, 640, 530])
+        self.setCentralWidget(splitter)
+
+    def _build_view_area(self) -> QWidget:
+        bar = QToolBar("View")
+        bar.addWidget(QLabel(" View "))
+        for name in ("iso", "front", "top", "side"):
+            action = bar.addAction(name.capitalize())
+            action.setToolTip(f"Look at the cell from the {name} view")
+            action.triggered.connect(lambda _=False, n=name: self.scene.set_view_preset(n))
+        bar.addSeparator()
+        focus = bar.addAction("Focus on spike")
+        focus.setToolTip("Close-up of the spike tip for touching (Ctrl+F)")
+        focus.setShortcut(QKeySequence("Ctrl+F"))
+        focus.triggered.connect(self.scene.focus_on_spike)
+        bar.addSeparator()
+        bar.addWidget(QLabel(" Residuals × "))
+        self.magnification = QComboBox()
+        for factor in MAGNIFICATIONS:
+            self.magnification.addItem(f"{factor}", factor)
+        self.magnification.setCurrentIndex(MAGNIFICATIONS.index(100))
+        self.magnification.setToolTip("Magnification of the residual vectors drawn at each touch")
+        self.magnification.currentIndexChanged.connect(
+            lambda: self.scene.set_residual_magnification(float(self.magnification.currentData()))
+        )
+        bar.addWidget(self.magnification)
+        area = QWidget()
+        layout = QVBoxLayout(area)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(bar)
+        layout.addWidget(self.scene, 1)
+        self.scene.set_residual_magnification(100.0)
+        return area
+
+    def _build_status_line(self) -> None:
+        self.status_labels = {key: QLabel() for key in ("tcp", "tool", "singularity", "spike")}
+        tips = {
+            "tcp": "Active TCP in the base frame (robot's convention)",
+            "tool": "Active tool and jog frame",
+            "singularity": "Singularity measure (smallest scaled singular value; 0 = singular)",
+            "spike": "Distance from the real tool tip to the spike tip",
+        }
+        bar = self.statusBar()
+        for key, label in self.status_labels.items():
+            label.setToolTip(tips[key])
+            bar.addPermanentWidget(label)
+
+    def _build_menus(self) -> None:
+        self.actions: dict[str, QAction] = {}
+        menu = self.menuBar().addMenu("&File")
+        self._add_action(menu, "new", "&New", self.new_file, QKeySequence.StandardKey.New)
+        self._add_action(
+            menu, "open", "&Open…", self.open_file_dialog, QKeySequence.StandardKey.Open
+        )
+        self.recent_menu = menu.addMenu("Open &Recent")
+        self._add_action(menu, "save", "&Save", self.save_file, QKeySequence.StandardKey.Save)
+        self._add_action(
+            menu, "save_as", "Save &As…", self.save_file_as, QKeySequence.StandardKey.SaveAs
+        )
+        menu.addSeparator()
+        self._add_action(menu, "export", "E&xport tool…", self.open_export_dialog)
+        menu.addSeparator()
+        self._add_action(menu, "quit", "&Quit", self.close, QKeySequence.StandardKey.Quit)
+        edit = self.menuBar().addMenu("&Edit")
+        self.undo_action = self.undo_stack.createUndoAction(self, "&Undo")
+        self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
+        self.redo_action = self.undo_stack.createRedoAction(self, "&Redo")
+        self.redo_action.setShortcut(QKeySequence.StandardKey.Redo)
+        edit.addAction(self.undo_action)
+        edit.addAction(self.redo_action)
+        robots = self.menuBar().addMenu("&Robot")
+        for name in builtin_robot_names():
+            robots.addAction(name).triggered.connect(lambda _=False, n=name: self.choose_robot(n))
+        robots.addSeparator()
+        self._add_action(robots, "robot_file", "From robot &file…", self.choose_robot_file)
+        view = self.menuBar().addMenu("&View")
+        for name in ("iso", "front", "top", "side"):
+            view.addAction(f"{name.capitalize()} view").triggered.connect(
+                lambda _=False, n=name: self.scene.set_view_preset(n)
+            )
+        view.addAction("Focus on spike").triggered.connect(self.scene.focus_on_spike)
+        self._refresh_recent_menu()
+
+    def _add_action(self, menu, key: str, text: str, slot, shortcut=None) -> QAction:
+        action = menu.addAction(text)
+        action.triggered.connect(lambda _=False: slot())
+        if shortcut is not None:
+            action.setShortcut(QKeySequence(shortcut))
+        self.actions[key] = action
+        return action
+
+    def _connect(self) -> None:
+        c = self.controller
+        c.joints_changed.connect(self._on_controller_joints_changed)
+        c.solution_changed.connect(self._on_controller_solution_changed)
+        c.tool_changed.connect(self._update_status_line)
+        c.session_replaced.connect(self._on_controller_session_replaced)
+        c.file_state_changed.connect(self._update_title)
+        c.status_reported.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        self.pose_panel.pose_selected.connect(lambda _row: self._update_tips())
+        self.results_panel.export_requested.connect(self.open_export_dialog)
+
+    # -- following the controller --------------------------------------------------------
+
+    def _on_controller_session_replaced(self) -> None:
+        session = self.controller.session
+        self.undo_stack.clear()
+        self.scene.set_robot(session.robot)
+        self.scene.set_tool(session.cell.tool_geometry)
+        self.scene.set_spike(session.cell.spike_tip_base)
+        self._on_controller_joints_changed()
+        self._on_controller_solution_changed()
+        self._update_title()
+
+    def _on_controller_joints_changed(self) -> None:
+        self.scene.set_joint_frames(self.controller.session.link_frames())
+        self._update_status_line()
+
+    def _on_controller_solution_changed(self) -> None:
+        solution = self.controller.session.solution
+        self.scene.set_identified_tool(None if solution is None else solution.T_flange_tool)
+        self.scene.set_reference_point(None if solution is None else solution.position.pivot_mm)
+        self._update_tips()
+
+    def _update_tips(self) -> None:
+        indices, tips, residuals = self.controller.session.captured_tips()
+        row = self.pose_panel.selected_row()
+        highlight = indices.index(row) if row in indices else None
+        self.scene.set_captured_tips(tips, residuals, highlight)
+
+    def _update_status_line(self) -> None:
+        session = self.controller.session
+        vendor = session.robot.vendor
+        parts = pose_in_vendor_convention(session.T_base_tcp(), vendor)
+        xyz = "  ".join(f"{n} {v:.3f}" for n, v, _u in parts[:3])
+        rot = "  ".join(f"{n} {v:.3f}{'°' if u == 'deg' else ''}" for n, v, u in parts[3:])
+        self.status_labels["tcp"].setText(f"TCP (base, mm): {xyz}   {rot}")
+        self.status_labels["tool"].setText(f"Tool: {session.tool_name}  Frame: {session.jog_frame}")
+        self.status_labels["singularity"].setText(f"Singularity {session.singularity():.3f}")
+        self.status_labels["spike"].setText(f"Tip → spike {session.tip_distance():.3f} mm")
+
+    def _update_title(self) -> None:
+        session = self.controller.session
+        name = session.path.name if session.path is not None else "untitled"
+        self.setWindowTitle(f"tcfgui — {name}{' *' if session.dirty else ''}")
+        self.setWindowModified(session.dirty)
+
+    # -- files ---------------------------------------------------------------------------
+
+    def maybe_save(self) -> bool:
+        """Ask about unsaved changes; True when it is fine to discard the session."""
+        if not self.controller.session.dirty:
+            return True
+        answer = QMessageBox.question(
+            self,
+            "Unsaved changes",
+            "The captured poses have unsaved changes. Save them first?",
+            QMessageBox.StandardButton.Save
+            | QMessageBox.StandardButton.Discard
+            | QMessageBox.StandardButton.Cancel,
+        )
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save_file()
+        return answer == QMessageBox.StandardButton.Discard
+
+    def new_file(self) -> None:
+        """File ▸ New: an empty session on the same cell."""
+        if self.maybe_save():
+            self.controller.new_session()
+
+    def open_file_dialog(self) -> None:
+        """File ▸ Open…"""
+        if not self.maybe_save():
+            return
+        path, _ = QFileDialog.getOpenFileName(
+            self, "Open pose set", self._start_dir(), POSESET_FILTER
+        )
+        if path:
+            self.open_file(path, ask=False)
+
+    def open_file(self, path: str | Path, ask: bool = True) -> bool:
+        """Open ``path``; a file that fails to load shows why and leaves the session untouched."""
+        if ask and not self.maybe_save():
+            return False
+        try:
+            self.controller.open(path)
+        except InputError as err:
+            QMessageBox.critical(self, "Cannot open pose set", str(err))
+            return False
+        self.remember_file(path)
+        return True
+
+    def save_file(self) -> bool:
+        """File ▸ Save (asks for a name the first time); True when saved."""
+        path = self.controller.session.path
+        return self._save_to(path) if path is not None else self.save_file_as()
+
+    def save_file_as(self) -> bool:
+        """File ▸ Save As…; True when saved."""
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Save pose set", self._start_dir(), POSESET_FILTER
+        )
+        if not path:
+            return False
+        if not path.endswith(".json"):
+            path += ".tcfposes.json"
+        return self._save_to(path)
+
+    def _save_to(self, path) -> bool:
+        try:
+            self.controller.save(path)
+        except (OSError, InputError) as err:
+            QMessageBox.critical(self, "Cannot save pose set", f"{path}: {err}")
+            return False
+        self.remember_file(path)
+        self.statusBar().showMessage(f"Saved {path}", 5000)
+        return True
+
+    def _start_dir(self) -> str:
+        path = self.controller.session.path
+        return str(path.parent) if path is not None else ""
+
+    def recent_files(self) -> list[str]:
+        """The recently opened or saved files, newest first."""
+        value = self.settings.value(RECENT_KEY, [])
+        return [value] if isinstance(value, str) else list(value or [])
+
+    def remember_file(self, path) -> None:
+        """Put ``path`` at the top of the recent-files list."""
+        path = str(Path(path).resolve())
+        recent = [path] + [p for p in self.recent_files() if p != path]
+        self.settings.setValue(RECENT_KEY, recent[:MAX_RECENT])
+        self._refresh_recent_menu()
+
+    def _refresh_recent_menu(self) -> None:
+        self.recent_menu.clear()
+        recent = self.recent_files()
+        for path in recent:
+            self.recent_menu.addAction(path).triggered.connect(
+                lambda _=False, p=path: self.open_file(p)
+            )
+        self.recent_menu.setEnabled(bool(recent))
+
+    # -- robot and export ----------------------------------------------------------------
+
+    def choose_robot(self, name_or_path: str) -> None:
+        """Start a new session on another robot (same tool and spike)."""
+        try:
+            robot = load_robot(name_or_path)
+        except InputError as err:
+            QMessageBox.critical(self, "Cannot load robot", str(err))
+            return
+        if self.maybe_save():
+            self.controller.new_session(self.controller.session.cell.with_robot(robot))
+
+    def choose_robot_file(self) -> None:
+        """Robot ▸ From robot file…"""
+        path, _ = QFileDialog.getOpenFileName(self, "Open robot file", "", ROBOT_FILTER)
+        if path:
+            self.choose_robot(path)
+
+    def open_export_dialog(self) -> None:
+        """Show the export dialog for the identified tool."""
+        solution = self.controller.session.solution
+        if solution is None:
+            QMessageBox.information(
+                self, "Nothing to export", "Solve a pose set first: there is no identified tool."
+            )
+            return
+        dialog = ExportDialog(solution.T_flange_tool, self.controller.session.robot.vendor, self)
+        dialog.open()
+
+    def closeEvent(self, event) -> None:  # noqa: N802 - Qt API
+        if self.maybe_save():
+            event.accept()
+        else:
+            event.ignore()
+
+
+def _titled(title: str, widget: QWidget) -> QWidget:
+    box = QWidget()
+    layout = QVBoxLayout(box)
+    layout.setContentsMargins(4, 4, 4, 4)
+    heading = QLabel(f"<b>{title}</b>")
+    layout.addWidget(heading)
+    layout.addWidget(widget, 1)
+    return box
