@@ -309,8 +309,9 @@ class Robot:
 
 def _standard_step(frame: _Frame, c, s, joint: Joint, cs_alpha) -> _Frame:
     """``frame · Rz(θ) · Tz(d) · Tx(a) · Rx(α)``."""
-    x, y, z, p = frame
-    x, y = _rotate(x, y, c, s)
+    (x0, x1, x2), (y0, y1, y2), z, p = frame
+    x = (c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2)
+    y = (c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2)
     p = _add_scaled(_add_scaled(p, z, joint.d), x, joint.a)
     y, z = _rotate_constant(y, z, *cs_alpha)
     return x, y, z, p

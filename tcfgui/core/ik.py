@@ -25,6 +25,7 @@ Expected failures are results (``success=False`` with a plain-words ``reason``),
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -95,6 +96,7 @@ class IKResult:
     scale: float = 1.0
 
 
+@functools.lru_cache(maxsize=64)
 def characteristic_length_mm(robot: Robot) -> float:
     """Length ``L`` (mm) that weighs TCP translation against rotation: ``Σ |a_i| + |d_i|``."""
     return max(sum(abs(j.a) + abs(j.d) for j in robot.joints), 1.0)
@@ -145,13 +147,16 @@ def jog_cartesian(
         raise ValueError(f"jog delta must be 6 finite numbers, got shape {delta.shape}")
     T0 = problem.tcp_and_jacobian(q0)[0]
 
-    def target(scale: float) -> tuple[FloatArray, FloatArray]:
+    def target(scale: float) -> tuple[list, list]:
+        """Requested TCP rotation (rows) and position for ``scale`` times the step."""
         dp, dr = scale * delta[:3], scale * delta[3:]
         R0, p0 = T0[:3, :3], T0[:3, 3]
-        dR = Rotation.from_rotvec(dr).as_matrix() if dr.any() else np.eye(3)
+        if not dr.any():
+            return R0.tolist(), (p0 + (dp if frame == "base" else R0 @ dp)).tolist()
+        dR = Rotation.from_rotvec(dr).as_matrix()
         if frame == "base":
-            return dR @ R0, p0 + dp
-        return R0 @ dR, p0 + R0 @ dp
+            return (dR @ R0).tolist(), (p0 + dp).tolist()
+        return (R0 @ dR).tolist(), (p0 + R0 @ dp).tolist()
 
     full = target(1.0)
     scale, evaluations = 1.0, 1
@@ -219,7 +224,7 @@ def solve_ik(
     T_target = np.asarray(T_base_target, dtype=float)
     if T_target.shape != (4, 4) or not _all_finite(T_target):
         raise ValueError(f"target pose must be a finite 4x4 transform, got {T_target.shape}")
-    R_t, p_t = T_target[:3, :3], T_target[:3, 3]
+    R_t, p_t = T_target[:3, :3].tolist(), T_target[:3, 3].tolist()
     q = np.clip(_check_joints(q_seed), robot.q_min, robot.q_max)
 
     def evaluate(q: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
@@ -261,7 +266,7 @@ class _Problem:
     def __init__(self, robot: Robot, T_flange_tool: ArrayLike | None):
         self.robot = robot
         self.length = characteristic_length_mm(robot)
-        self.weights = np.array([1 / self.length] * 3 + [1.0] * 3)
+        self.weights = _row_weights(self.length)
         self._last_key: bytes | None = None
         self._last: tuple[FloatArray, FloatArray | None] = (np.eye(4), None)
         if T_flange_tool is None:
@@ -294,12 +299,17 @@ class _Problem:
             self._last_key = key
         return self._last[0]
 
-    def error(self, T: FloatArray, R_t: FloatArray, p_t: FloatArray) -> FloatArray:
-        """Pose error ``[mm; rad]`` (6,) from the TCP pose ``T`` to the target."""
-        return np.array((p_t - T[:3, 3]).tolist() + _rotation_vector(R_t @ T[:3, :3].T))
+    def error(self, T: FloatArray, R_t: list, p_t: list) -> FloatArray:
+        """Pose error ``[mm; rad]`` (6,) from the TCP pose ``T`` to the target ``(R_t, p_t)``.
+
+        The target is given as lists (``R_t`` rows, ``p_t``): plain floats are faster here.
+        """
+        rows = T.tolist()
+        position = [p_t[i] - rows[i][3] for i in range(3)]
+        return np.array(position + _rotation_error(R_t, [row[:3] for row in rows[:3]]))
 
     def error_and_jacobian(
-        self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
+        self, q: FloatArray, R_t: list, p_t: list
     ) -> tuple[FloatArray, FloatArray]:
         """Pose error ``[mm; rad]`` (6,) and Jacobian (6, 6) of the TCP at ``q`` (unscaled)."""
         T, J = self.tcp_and_jacobian(q)
@@ -320,9 +330,7 @@ class _Problem:
         rotation = math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2)
         return position <= position_mm and rotation <= rotation_rad
 
-    def newton(
-        self, q: FloatArray, R_t: FloatArray, p_t: FloatArray
-    ) -> tuple[FloatArray, int, bool]:
+    def newton(self, q: FloatArray, R_t: list, p_t: list) -> tuple[FloatArray, int, bool]:
         """Newton iterations towards a nearby target (limits not applied).
 
         Close to the target (scaled error below :data:`CHORD_ERROR`) the Jacobian barely
@@ -363,7 +371,7 @@ class _Problem:
     def result(
         self,
         q: FloatArray,
-        target: tuple[FloatArray, FloatArray],
+        target: tuple[list, list],
         iterations: int,
         reason: str,
         limited: tuple[int, ...] = (),
@@ -404,24 +412,43 @@ def _check_joints(q: ArrayLike) -> FloatArray:
     return q
 
 
+@functools.lru_cache(maxsize=64)
+def _row_weights(length: float) -> FloatArray:
+    """``[1/L, 1/L, 1/L, 1, 1, 1]``: scales error and Jacobian rows (read-only)."""
+    weights = np.array([1.0 / length] * 3 + [1.0] * 3)
+    weights.flags.writeable = False
+    return weights
+
+
 def _scaled(J: FloatArray, length: float) -> FloatArray:
     J = J.copy()
     J[..., :3, :] /= length
     return J
 
 
-def _rotation_vector(R: FloatArray) -> list[float]:
-    """Rotation vector (rad) of a rotation matrix; a fast closed form below 90°.
+def _rotation_error(R_t: list, R: list) -> list[float]:
+    """Rotation vector (rad) of ``R_t · Rᵀ`` (rows of two rotation matrices, as lists).
 
-    ``Rotation.from_matrix(...).as_rotvec()`` costs about 50 µs, too much inside the jog loop,
-    where angles are small; it is used above 90°, where the closed form loses accuracy.
+    A closed form in plain floats below 90°: ``Rotation.from_matrix(...).as_rotvec()`` costs
+    about 50 µs, too much inside the jog loop, where the angles are small. Above 90°, where the
+    closed form loses accuracy, scipy is used.
     """
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-    s = (0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01))
-    sin_angle = math.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
-    cos_angle = 0.5 * (r00 + r11 + r22 - 1.0)
+    a, b, c = R_t
+    u, v, w = R
+
+    def dot(x: list, y: list) -> float:
+        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
+
+    # (R_t Rᵀ)[i][j] is row i of R_t dotted with row j of R.
+    s = (
+        0.5 * (dot(c, v) - dot(b, w)),
+        0.5 * (dot(a, w) - dot(c, u)),
+        0.5 * (dot(b, u) - dot(a, v)),
+    )
+    cos_angle = 0.5 * (dot(a, u) + dot(b, v) + dot(c, w) - 1.0)
     if cos_angle < 0.0:
-        return Rotation.from_matrix(R).as_rotvec().tolist()
+        return Rotation.from_matrix(np.array(R_t) @ np.array(R).T).as_rotvec().tolist()
+    sin_angle = math.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
     factor = 1.0 if sin_angle < 1e-12 else math.atan2(sin_angle, cos_angle) / sin_angle
     return [factor * s[0], factor * s[1], factor * s[2]]
 
