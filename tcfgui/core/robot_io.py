@@ -105,10 +105,10 @@ def robot_to_dict(robot: Robot) -> dict:
     """The robot as a document (degrees and mm) that :func:`robot_from_dict` reads back."""
     joints = []
     for j in robot.joints:
-        row = {"alpha": math.degrees(j.alpha), "a": j.a, "d": j.d, "offset": math.degrees(j.offset)}
+        row = {"alpha": _degrees(j.alpha), "a": j.a, "d": j.d, "offset": _degrees(j.offset)}
         if j.sign != 1.0:
             row["sign"] = int(j.sign)
-        row["min"], row["max"] = math.degrees(j.q_min), math.degrees(j.q_max)
+        row["min"], row["max"] = _degrees(j.q_min), _degrees(j.q_max)
         joints.append(row)
     doc = {"name": robot.name, "title": robot.title}
     if robot.vendor:
@@ -123,6 +123,11 @@ def robot_to_dict(robot: Robot) -> dict:
         source=robot.source,
     )
     return doc
+
+
+def _degrees(angle: float) -> float:
+    """Degrees to 12 significant digits: 120.0, not the 119.99999999999999 of the round trip."""
+    return float(f"{math.degrees(angle):.12g}")
 
 
 def _joint(row: Any, where: str, length_scale: float, angle_scale: float) -> Joint:

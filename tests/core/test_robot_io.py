@@ -124,6 +124,10 @@ def test_robot_to_dict_round_trips(name):
         robot.convention,
     )
     assert doc["angle_unit"] == "deg" and doc["length_unit"] == "mm"
+    # The numbers written are the file's numbers (no 119.99999999999999 for 120).
+    source = json.loads(resource_path("robots", f"{name}.json").read_text(encoding="utf-8"))
+    for written, original in zip(doc["joints"], source["joints"], strict=True):
+        assert {k: written[k] for k in original} == original
 
 
 def test_load_robot_from_a_path(tmp_path):
