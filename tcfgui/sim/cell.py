@@ -102,6 +102,19 @@ class Cell:
             T_flange_tool=self.T_flange_tool,
         )
 
+    def with_truth(self, T_flange_tool: ArrayLike | None, spike_tip_base: ArrayLike | None) -> Cell:
+        """The cell with another hidden tool (drawn as a pointer to its TCP) and/or spike.
+
+        ``None`` keeps the current one. Used when a pose set carries its ``truth``.
+        """
+        cell = self
+        if T_flange_tool is not None:
+            T = np.array(T_flange_tool, dtype=float)
+            cell = replace(cell, T_flange_tool=T, tool_geometry=ToolGeometry.pointer(T[:3, 3]))
+        if spike_tip_base is not None:
+            cell = replace(cell, spike_tip_base=np.array(spike_tip_base, dtype=float))
+        return cell
+
     def with_robot(self, robot: Robot) -> Cell:
         """The same tool and spike on another robot, starting at its clipped zero pose."""
         home = np.clip(np.zeros(6), robot.q_min, robot.q_max)

@@ -92,7 +92,7 @@ class MainWindow(QMainWindow):
         splitter.addWidget(self._build_view_area())
         splitter.addWidget(right)
         splitter.setStretchFactor(1, 1)
-        splitter.setSizes([330, 640, 530])
+        splitter.setSizes([320, 610, 570])
         self.setCentralWidget(splitter)
 
     def _build_view_area(self) -> QWidget:

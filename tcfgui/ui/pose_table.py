@@ -97,8 +97,11 @@ class PoseTablePanel(QWidget):
 
     def _build_table(self) -> QTableWidget:
         table = QTableWidget(0, len(COLUMNS))
-        table.setHorizontalHeaderLabels(
-            [*COLUMNS[:2], *(f"{c} (°)" for c in COLUMNS[2:8]), "Residual (mm)"]
+        table.setHorizontalHeaderLabels([*COLUMNS[:8], "Resid. mm"])
+        for column in range(2, 8):
+            table.horizontalHeaderItem(column).setToolTip(f"Joint {column - 1} (degrees)")
+        table.horizontalHeaderItem(RESIDUAL_COLUMN).setToolTip(
+            "Distance (mm) of this touch's tip from the estimated reference point"
         )
         table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         table.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
@@ -206,7 +209,7 @@ class PoseTablePanel(QWidget):
 
     def _fill_row(self, row: int, pose, residual: float | None) -> None:
         joints = (
-            [f"{math.degrees(v):.3f}" for v in pose.joints]
+            [f"{math.degrees(v):.2f}" for v in pose.joints]
             if pose.joints is not None
             else ["flange"] + [""] * 5
         )

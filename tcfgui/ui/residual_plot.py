@@ -20,7 +20,7 @@ class ResidualPlot(pg.PlotWidget):
         self.setMouseEnabled(x=False, y=False)
         self.hideButtons()
         plot = self.getPlotItem()
-        plot.setLabel("left", "residual", units="mm")
+        plot.setLabel("left", "residual (mm)")
         plot.setTitle("Residual per touch", size="9pt")
         plot.showGrid(y=True, alpha=0.3)
         self._bars = pg.BarGraphItem(x=[], height=[], width=0.6, brush=BAR_COLOUR)

@@ -200,3 +200,16 @@ def test_open_invalid_file_raises_input_error(tmp_path):
     path.write_text('{"format": "tcfgui-poseset", "version": 1, "poses": [')
     with pytest.raises(InputError, match="bad.tcfposes.json"):
         Session.open(path)
+
+
+def test_open_adopts_the_truth_and_reference_point_of_a_generated_pose_set():
+    from tcfgui.paths import resource_path
+
+    path = resource_path("posesets", "staubli-rx90-pointer-clean.tcfposes.json")
+    session = Session.open(path)
+    truth = np.array(session.extra["truth"]["T_flange_tool"])
+    assert_allclose(session.cell.T_flange_tool, truth, atol=0)
+    assert_allclose(session.cell.tool_geometry.tcp_flange, truth[:3, 3], atol=0)
+    assert_allclose(session.cell.spike_tip_base, session.meta["reference_point_mm"], atol=0)
+    tips = session.cell.tip_base(np.stack([p.joints for p in session.poses if p.role == "tcp"]))
+    assert_allclose(tips, np.tile(session.cell.spike_tip_base, (len(tips), 1)), atol=1e-6)
