@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -212,3 +213,14 @@ def test_bad_arguments_raise():
         Robot("x", "x", "standard", robot.joints[:5])
     with pytest.raises(ValueError, match="sign"):
         Joint(alpha=0, a=0, d=0, sign=0.5)
+
+
+def test_replace_rebuilds_the_chain():
+    # The simulated cell may perturb DH tables with dataclasses.replace (robot-error models).
+    robot = load_robot("staubli-rx90")
+    joints = list(robot.joints)
+    joints[1] = dataclasses.replace(joints[1], a=joints[1].a + 1.0)
+    longer = dataclasses.replace(robot, joints=tuple(joints), base=None)
+    q = np.zeros(6)
+    assert_allclose(longer.fk(q)[:3, 3], [988, 0, 0], atol=1e-9)
+    assert_allclose(robot.fk(q)[:3, 3], [987, 0, 420], atol=1e-9)
