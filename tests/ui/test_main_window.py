@@ -260,3 +260,21 @@ def test_choose_another_robot_follows_limits(make_main_window):
     lo = math.degrees(session.robot.q_min[0])
     assert window.jog_panel.spins[0].minimum() == pytest.approx(lo, abs=1e-6)
     assert window.scene.scene_state()["robot"] == "puma560"
+
+
+def test_continuous_joint_jog_moves_while_held(qtbot, make_main_window):
+    window = make_main_window()
+    panel, session = window.jog_panel, window.controller.session
+    panel.joint_step.setCurrentIndex(panel.joint_step.findData(None))
+    panel.speed.setValue(100)
+    q0 = session.q[0]
+    plus = panel.joint_buttons[0][1]
+    assert plus.continuous
+    qtbot.mousePress(plus, Qt.MouseButton.LeftButton)
+    qtbot.wait(300)
+    qtbot.mouseRelease(plus, Qt.MouseButton.LeftButton)
+    moved = math.degrees(session.q[0] - q0)
+    assert 0.0 < moved <= 30.0 * 0.5  # at most 30 °/s for 0.3 s (timer ticks of 40 ms)
+    q1 = session.q[0]
+    qtbot.wait(100)
+    assert session.q[0] == q1
