@@ -38,7 +38,7 @@ def _cmd_fk(args: argparse.Namespace) -> int:
     if args.deg:
         q = np.radians(q)
     T = robot.fk(q)
-    print(json.dumps({"robot": robot.name, "T_base_flange": np.round(T, 9).tolist()}))
+    print(json.dumps({"robot": robot.name, "T_base_flange": (np.round(T, 9) + 0.0).tolist()}))
     return EXIT_OK
 
 
