@@ -41,6 +41,7 @@ tool's +x and then +z): the flange orientations may differ by at most
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,13 +164,17 @@ def check_flange_poses(T_base_flange_all: ArrayLike, name: str = "T_base_flange_
     return T
 
 
-def check_position_poses(T_base_flange_all: ArrayLike) -> PositionDiversity:
+def check_position_poses(
+    T_base_flange_all: ArrayLike, labels: Sequence[str] | None = None
+) -> PositionDiversity:
     """Check that touch poses can determine the TCP offset; return quality figures.
 
     Parameters
     ----------
     T_base_flange_all : array_like, shape (N, 4, 4)
         Flange poses in base (mm) of touches of one fixed point.
+    labels : sequence of str, optional
+        The poses' labels, used in messages (default: 1-based numbers).
 
     Returns
     -------
@@ -196,7 +201,7 @@ def check_position_poses(T_base_flange_all: ArrayLike) -> PositionDiversity:
     if max_angle < MIN_SPREAD_RAD:
         raise DegeneratePoseSetError(
             f"the touch orientations differ by at most {np.degrees(max_angle):.1f}° "
-            f"(poses {pair[0] + 1} and {pair[1] + 1}); at least {np.degrees(MIN_SPREAD_RAD):.0f}° "
+            f"({name_poses(pair, labels)}); at least {np.degrees(MIN_SPREAD_RAD):.0f}° "
             "is needed: tilt the tool more between touches",
             reason="orientations-too-similar",
             details={
@@ -308,6 +313,17 @@ def check_orientation_poses(
         non_orthogonality_rad=non_orthogonality,
         warnings=tuple(warnings),
     )
+
+
+def name_poses(indices: Sequence[int], labels: Sequence[str] | None = None) -> str:
+    """Name poses in a message: ``pose 3``, ``poses 3 and 4``, or by label ``poses P3 and P4``.
+
+    ``indices`` are 0-based; without ``labels`` the poses are numbered from 1.
+    """
+    names = [str(labels[i]) if labels is not None else str(i + 1) for i in indices]
+    if len(names) == 1:
+        return f"pose {names[0]}"
+    return "poses " + ", ".join(names[:-1]) + " and " + names[-1]
 
 
 def orientation_spread(R_base_flange_all: FloatArray) -> tuple[float, tuple[int, int]]:

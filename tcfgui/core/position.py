@@ -44,13 +44,14 @@ system ``A θ ≈ b`` with residual ``r_i = A_i θ - b_i`` gives
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import fdtri
 
-from tcfgui.core.diagnostics import MIN_TOUCHES, check_position_poses
+from tcfgui.core.diagnostics import MIN_TOUCHES, check_position_poses, name_poses
 from tcfgui.core.errors import DegeneratePoseSetError, InputError
 from tcfgui.core.transforms import transform_from_rotation_translation
 
@@ -158,7 +159,9 @@ class _Fit:
     noise_var: float  # s², mm² per axis, from the residuals of the method's own system
 
 
-def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> PositionResult:
+def solve_position(
+    T_base_flange_all: ArrayLike, method: str = "pivot", labels: Sequence[str] | None = None
+) -> PositionResult:
     """Find the TCP offset from N >= 4 touches of one fixed reference point.
 
     Parameters
@@ -167,6 +170,8 @@ def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> Posit
         Flange poses in base (mm) at which the tool tip touched the point.
     method : {"pivot", "paper", "robust"}
         See the module docstring.
+    labels : sequence of str, optional
+        The poses' labels, used in messages and warnings (default: 1-based numbers).
 
     Returns
     -------
@@ -181,8 +186,10 @@ def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> Posit
     """
     if method not in METHODS:
         raise InputError(f"position method: expected one of {', '.join(METHODS)}, got {method!r}")
-    diversity = check_position_poses(T_base_flange_all)
+    diversity = check_position_poses(T_base_flange_all, labels)
     T = np.asarray(T_base_flange_all, dtype=float)
+    if labels is not None and len(labels) != len(T):
+        raise InputError(f"labels: expected {len(T)} pose labels, got {len(labels)}")
     R, e = np.ascontiguousarray(T[:, :3, :3]), np.ascontiguousarray(T[:, :3, 3])
     warnings = list(diversity.warnings)
     if method == "pivot":
@@ -190,11 +197,13 @@ def solve_position(T_base_flange_all: ArrayLike, method: str = "pivot") -> Posit
     elif method == "paper":
         fit = _fit_paper(R, e)
     else:
-        fit = _fit_robust(R, e, warnings)
-    return _result(method, fit, warnings)
+        fit = _fit_robust(R, e, warnings, labels)
+    return _result(method, fit, warnings, labels)
 
 
-def _result(method: str, fit: _Fit, warnings: list[str]) -> PositionResult:
+def _result(
+    method: str, fit: _Fit, warnings: list[str], labels: Sequence[str] | None
+) -> PositionResult:
     residuals = fit.residuals
     used = residuals[fit.used]
     rms = float(np.sqrt(np.mean(used**2)))
@@ -202,9 +211,9 @@ def _result(method: str, fit: _Fit, warnings: list[str]) -> PositionResult:
         worst = int(np.flatnonzero(fit.used)[np.argmax(used)])
         warnings.append(
             f"RMS residual {rms:.2f} mm is large: check that the tip really touched the "
-            f"reference point in pose {worst + 1} ({residuals[worst]:.2f} mm off)"
+            f"reference point in {name_poses([worst], labels)} ({residuals[worst]:.2f} mm off)"
         )
-    _warn_loo(fit.loo, warnings)
+    _warn_loo(fit.loo, warnings, labels)
     sv = fit.singular_values
     return PositionResult(
         method=method,
@@ -224,17 +233,17 @@ def _result(method: str, fit: _Fit, warnings: list[str]) -> PositionResult:
     )
 
 
-def _warn_loo(loo: FloatArray, warnings: list[str]) -> None:
+def _warn_loo(loo: FloatArray, warnings: list[str], labels: Sequence[str] | None) -> None:
     k = int(np.argmax(loo))
     if not np.isfinite(loo[k]):
         warnings.append(
-            f"without pose {k + 1} the other poses cannot determine the TCP: "
+            f"without {name_poses([k], labels)} the other poses cannot determine the TCP: "
             "add touches from more varied orientations"
         )
     elif loo[k] > WARN_LOO_SHIFT_MM:
         warnings.append(
-            f"without pose {k + 1} the TCP moves by {loo[k]:.2f} mm: check that touch, "
-            "or add touches from more varied orientations"
+            f"without {name_poses([k], labels)} the TCP moves by {loo[k]:.2f} mm: "
+            "check that touch, or add touches from more varied orientations"
         )
 
 
@@ -344,7 +353,9 @@ def _leave_one_out(C: FloatArray, r: FloatArray, G_inv: FloatArray, c: float) ->
     return shift
 
 
-def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
+def _fit_robust(
+    R: FloatArray, e: FloatArray, warnings: list[str], labels: Sequence[str] | None
+) -> _Fit:
     """Least median of squares over three-pose subsets, then pivot refits (module docstring)."""
     n = len(R)
     keep_min = max(MIN_TOUCHES, n // 2 + 1)
@@ -364,12 +375,12 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
     if n <= keep_min:  # nothing can be rejected: judge by the best three-pose fit instead
         forced = ~_inliers(R, e, subset, subset_fit, 0)[0]
     residuals = fit.residuals if used.all() else np.linalg.norm(R @ fit.p + e - fit.X, axis=1)
-    _warn_rejected(np.flatnonzero(~used), residuals, warnings)
+    _warn_rejected(np.flatnonzero(~used), residuals, warnings, labels)
     kept_bad = np.flatnonzero(used & forced)
     if len(kept_bad):
         looks = "looks like a bad touch" if len(kept_bad) == 1 else "look like bad touches"
         warnings.append(
-            f"robust: {_pose_list(kept_bad)} {looks}, but at least {keep_min} of "
+            f"robust: {name_poses(kept_bad, labels)} {looks}, but at least {keep_min} of "
             f"the {n} poses must be kept: capture more touches"
         )
     if not used.all():
@@ -377,7 +388,7 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
             check_position_poses(transform_from_rotation_translation(R[used], e[used]))
         except DegeneratePoseSetError as err:
             raise DegeneratePoseSetError(
-                f"after rejecting {_pose_list(np.flatnonzero(~used))}, {err}",
+                f"after rejecting {name_poses(np.flatnonzero(~used), labels)}, {err}",
                 reason=err.reason,
                 details=err.details,
             ) from err
@@ -388,10 +399,17 @@ def _fit_robust(R: FloatArray, e: FloatArray, warnings: list[str]) -> _Fit:
     )
 
 
-def _warn_rejected(rejected: NDArray[np.intp], residuals: FloatArray, warnings: list[str]) -> None:
+def _warn_rejected(
+    rejected: NDArray[np.intp],
+    residuals: FloatArray,
+    warnings: list[str],
+    labels: Sequence[str] | None,
+) -> None:
     if len(rejected) <= MAX_REJECTION_WARNINGS:
         for i in rejected:
-            warnings.append(f"pose {i + 1} rejected: {residuals[i]:.1f} mm from the others")
+            warnings.append(
+                f"{name_poses([i], labels)} rejected: {residuals[i]:.1f} mm from the others"
+            )
     else:
         warnings.append(
             f"{len(rejected)} poses rejected, {residuals[rejected].min():.1f} to "
@@ -457,8 +475,3 @@ def _inliers(
     chosen = np.zeros(len(R), dtype=bool)
     chosen[np.argsort(np.where(within, -1.0, ratio), kind="stable")[:keep_min]] = True
     return chosen, chosen & ~within
-
-
-def _pose_list(indices: NDArray[np.intp]) -> str:
-    numbers = [str(i + 1) for i in indices]
-    return ("pose " if len(numbers) == 1 else "poses ") + ", ".join(numbers)

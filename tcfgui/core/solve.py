@@ -118,8 +118,8 @@ def solve_poseset(poseset: PoseSet, method: str = "pivot") -> ToolSolution:
         rotation axis), or the orientation poses cannot determine the axes
         (including two poses with the same orientation role).
     """
-    tcp_poses = poseset.select("tcp")
-    position = solve_position(poseset.flange_poses("tcp"), method=method)
+    labels = [p.label for p in poseset.select("tcp")]
+    position = solve_position(poseset.flange_poses("tcp"), method=method, labels=labels)
     orientation, notes = _solve_orientation(poseset, position.tcp_mm)
     R = np.eye(3) if orientation is None else orientation.R_flange_tool
     warnings = position.warnings + (() if orientation is None else orientation.warnings) + notes
@@ -128,7 +128,7 @@ def solve_poseset(poseset: PoseSet, method: str = "pivot") -> ToolSolution:
         orientation=orientation,
         T_flange_tool=transform_from_rotation_translation(R, position.tcp_mm),
         warnings=tuple(warnings),
-        labels=tuple(p.label for p in tcp_poses),
+        labels=tuple(labels),
     )
 
 

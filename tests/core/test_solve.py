@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 import tcfgui.core
 from tcfgui.core.errors import DegeneratePoseSetError
-from tcfgui.core.poseset import Pose, PoseSet, load_poseset
+from tcfgui.core.poseset import Pose, PoseSet, load_poseset, poseset_to_dict
 from tcfgui.core.robot_io import builtin_robot_names
 from tcfgui.core.solve import format_solution_text, solve_poseset
 from tcfgui.core.transforms import invert_transform, transform_from_rotation_translation
@@ -215,3 +215,15 @@ def test_make_posesets_reproduces_the_committed_files(tmp_path):
         new = json.loads((tmp_path / name).read_text(encoding="utf-8"))
         old = json.loads((POSESETS / name).read_text(encoding="utf-8"))
         _assert_same_document(new, old, f"{name} (re-run scripts/make_posesets.py if intended)")
+
+
+def test_messages_name_poses_by_label(tmp_path):
+    """Diagnostics name the file's poses by label, even with orientation poses first."""
+    doc = poseset_to_dict(load_poseset(resource_path("posesets", "paper-table2.tcfposes.json")))
+    doc["poses"] = doc["poses"][4:] + doc["poses"][:4]
+    for pose, label in zip(doc["poses"], ["O1", "O2", "O3", "T1", "T2", "T3", "T4"], strict=True):
+        pose["label"] = label
+    path = tmp_path / "reordered.tcfposes.json"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    with pytest.raises(DegeneratePoseSetError, match=r"\(poses T3 and T4\)"):
+        solve_poseset(load_poseset(path))
