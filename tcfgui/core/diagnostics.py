@@ -48,7 +48,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tcfgui.core.errors import DegeneratePoseSetError, InputError
-from tcfgui.core.transforms import nearest_rotation, rotation_angle_between
+from tcfgui.core.transforms import (
+    determinant3,
+    nearest_rotation,
+    orthonormality_error,
+    rotation_angle_between,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -419,23 +424,10 @@ def _shape(T: FloatArray | None) -> str:
 
 def _pose_problem(T: FloatArray) -> tuple[int, str] | None:
     """The first pose of ``T`` (n, 4, 4) that is not finite or not rigid, and why."""
-    # Entry by entry as length-n vectors: for 10^5 poses this is about ten times
-    # faster than batched 3x3 products (transforms.orthonormality_error, np.linalg.det).
     if not np.isfinite(T).all():
         return _first(~np.isfinite(T).all(axis=(1, 2))), "has a non-finite entry"
-    entries = np.ascontiguousarray(np.moveaxis(T[:, :3, :3], 0, -1))  # (3, 3, n)
-    cols = [[entries[i, j] for i in range(3)] for j in range(3)]  # cols[j][i] = R[:, i, j]
-    error = np.zeros(len(T))
-    for j in range(3):
-        for k in range(j, 3):
-            gram = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
-            error = np.maximum(error, np.abs(gram - (1.0 if j == k else 0.0)))
-    a, b, c = cols
-    det = (
-        a[0] * (b[1] * c[2] - b[2] * c[1])
-        + a[1] * (b[2] * c[0] - b[0] * c[2])
-        + a[2] * (b[0] * c[1] - b[1] * c[0])
-    )
+    error = orthonormality_error(T[:, :3, :3])
+    det = determinant3(T[:, :3, :3])
     bad = (error > ROTATION_TOLERANCE) | (det < 0)
     if bad.any():
         i = _first(bad)

@@ -45,8 +45,35 @@ def nearest_rotation(M: ArrayLike) -> FloatArray:
 def orthonormality_error(R: ArrayLike) -> NDArray[np.float64]:
     """Largest absolute entry of ``R^T R - I`` for each ``(..., 3, 3)`` matrix."""
     R = np.asarray(R, dtype=float)
-    E = np.swapaxes(R, -1, -2) @ R - np.eye(3)
-    return np.max(np.abs(E), axis=(-2, -1))
+    cols = _columns(R)
+    error = np.zeros(len(cols[0][0]))
+    for j in range(3):
+        for k in range(j, 3):
+            gram = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
+            error = np.maximum(error, np.abs(gram - (1.0 if j == k else 0.0)))
+    return error.reshape(R.shape[:-2])
+
+
+def determinant3(R: ArrayLike) -> NDArray[np.float64]:
+    """Determinant of each ``(..., 3, 3)`` matrix."""
+    R = np.asarray(R, dtype=float)
+    a, b, c = _columns(R)
+    det = (
+        a[0] * (b[1] * c[2] - b[2] * c[1])
+        + a[1] * (b[2] * c[0] - b[0] * c[2])
+        + a[2] * (b[0] * c[1] - b[1] * c[0])
+    )
+    return det.reshape(R.shape[:-2])
+
+
+def _columns(R: FloatArray) -> list[list[FloatArray]]:
+    """``cols[j][i]`` = entry (i, j) of every matrix as one contiguous vector.
+
+    Entry-by-entry arithmetic on these is about ten times faster than batched
+    3x3 products for 10^5 matrices.
+    """
+    entries = np.ascontiguousarray(np.moveaxis(R.reshape(-1, 3, 3), 0, -1))  # (3, 3, n)
+    return [[entries[i, j] for i in range(3)] for j in range(3)]
 
 
 def rotation_angle_between(R_a: ArrayLike, R_b: ArrayLike) -> NDArray[np.float64]:

@@ -45,3 +45,14 @@ def test_rotation_angle_between(seed, angle):
     axis /= np.linalg.norm(axis)
     Rb = Ra * Rotation.from_rotvec(axis * angle)
     assert_allclose(tf.rotation_angle_between(Ra.as_matrix(), Rb.as_matrix()), angle, atol=1e-9)
+
+
+@given(seeds)
+@settings(max_examples=30, deadline=None)
+def test_entrywise_checks_match_numpy(seed):
+    rng = np.random.default_rng(seed)
+    M = rng.normal(size=(2, 5, 3, 3))
+    E = np.swapaxes(M, -1, -2) @ M - np.eye(3)
+    assert_allclose(tf.orthonormality_error(M), np.abs(E).max(axis=(-2, -1)), rtol=1e-12)
+    assert_allclose(tf.determinant3(M), np.linalg.det(M), rtol=1e-9, atol=1e-12)
+    assert tf.orthonormality_error(np.eye(3)).shape == ()
