@@ -98,6 +98,8 @@ class Robot:
     vendor
         Controller family whose conventions the UI uses (``abb``, ``kuka``, ``fanuc``, ``ur``,
         ``staubli``, ``unimation``) or ``""``.
+    home_q
+        A ready start pose ``(6,)`` (rad, within the limits), or ``None`` when the file gives none.
     """
 
     name: str
@@ -108,6 +110,7 @@ class Robot:
     flange: FloatArray | None = None
     source: str = ""
     vendor: str = ""
+    home_q: FloatArray | None = None
     _cache: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -122,6 +125,8 @@ class Robot:
             if value is not None:
                 object.__setattr__(self, key, _frozen_transform(value, key))
         object.__setattr__(self, "_cache", self._precompute())
+        if self.home_q is not None:
+            object.__setattr__(self, "home_q", self._checked_home(self.home_q))
 
     def _precompute(self) -> dict:
         def frozen(values):
@@ -141,6 +146,15 @@ class Robot:
             "q_min": frozen([j.q_min for j in self.joints]),
             "q_max": frozen([j.q_max for j in self.joints]),
         }
+
+    def _checked_home(self, value: ArrayLike) -> FloatArray:
+        home = np.array(value, dtype=float)
+        if home.shape != (N_JOINTS,) or not np.all(np.isfinite(home)):
+            raise ValueError(f"home_q must be {N_JOINTS} finite joint values, got {value!r}")
+        if not self.within_limits(home):
+            raise ValueError(f"home_q must be within the joint limits, got {home!r} rad")
+        home.flags.writeable = False
+        return home
 
     @property
     def q_min(self) -> FloatArray:

@@ -89,6 +89,7 @@ def robot_from_dict(doc: Any, where: str) -> Robot:
         _joint(row, f"{where}: joint {i + 1}", length_scale, angle_scale)
         for i, row in enumerate(rows)
     )
+    home_q = _home(doc.get("home"), f"{where}: home", joints, angle_scale)
     return Robot(
         name=name,
         title=_text(doc, "title", where) or name,
@@ -98,6 +99,7 @@ def robot_from_dict(doc: Any, where: str) -> Robot:
         flange=_transform(doc.get("flange"), f"{where}: flange", length_scale),
         source=_text(doc, "source", where),
         vendor=vendor,
+        home_q=home_q,
     )
 
 
@@ -122,7 +124,29 @@ def robot_to_dict(robot: Robot) -> dict:
         flange=None if robot.flange is None else robot.flange.tolist(),
         source=robot.source,
     )
+    if robot.home_q is not None:
+        doc["home"] = [_degrees(value) for value in robot.home_q]
     return doc
+
+
+def _home(value: Any, where: str, joints: tuple[Joint, ...], angle_scale: float):
+    """The optional ready pose: six joint values in the file's angle unit, within the limits."""
+    if value is None:
+        return None
+    if not (isinstance(value, list) and len(value) == N_JOINTS):
+        raise RobotFileError(
+            f"{where}: expected a list of {N_JOINTS} joint values (or no home), got {_kind(value)}"
+        )
+    home = []
+    for i, (entry, joint) in enumerate(zip(value, joints, strict=True)):
+        q = check_finite_number(entry, f"{where}: joint {i + 1}", RobotFileError) * angle_scale
+        if not joint.q_min <= q <= joint.q_max:
+            raise RobotFileError(
+                f"{where}: joint {i + 1}: {entry!r} is outside the joint limits "
+                f"[{_degrees(joint.q_min):g}°, {_degrees(joint.q_max):g}°]"
+            )
+        home.append(q)
+    return np.array(home)
 
 
 def _degrees(angle: float) -> float:

@@ -3,100 +3,192 @@
 The trainee never sees ``Cell.T_flange_tool``: the pendant shows the tool's geometry and the
 tip-to-spike distance, and the calibration has to find the frame from captured joints.
 
-Touch error. A real touch stops wherever the trainee's last jog step left the tip. With
-``snap_touches=True`` (the default, the "no jog error" setting) a capture taken while the tip
-is within ``contact_threshold_mm`` of the spike first refines the joints by IK so that the tip
-sits exactly on the spike with the flange orientation held: the captured pose set is then exact
-and the solvers can be checked against the truth to ~1e-9 mm. Issue 5 adds the jog-error model
-(``snap_touches=False`` keeps the tip where the jog left it).
+Two robots. ``Cell.robot`` is the controller's nominal model: the pendant jogs with it and the
+solver computes flange poses of captured joints with it. ``Cell.real_robot`` is the physical
+arm (``error_model.real_robot(robot)``, the nominal one when there is no DH error): the tool
+tip, the contact and the collision with the spike follow it.
+
+Touch error. A real touch stops wherever the trainee's last jog step left the tip. Without the
+jog-error model (``error_model.jog_error`` False, the default) a capture taken while the tip is
+within ``contact_threshold_mm`` of the spike first refines the joints by IK so that the real tip
+sits exactly on the spike with the flange orientation held: with no other error the captured
+pose set is then exact and the solvers can be checked against the truth to ~1e-9 mm. With
+``jog_error`` the tip stays where the jog left it.
+
+The spike is a cone, point up at ``spike_tip_base``, ``spike_height_mm`` high with a base of
+``spike_radius_mm``. A tool point is inside it when it lies below the cone's surface; its
+penetration is the vertical depth below that surface (for a tip straight above the spike point:
+how far below the point it is). A jog whose end pose puts any sampled point of the tool more
+than ``contact_threshold_mm`` into the spike is refused (:meth:`Cell.collision`).
 
 Units: mm and radians; points in the robot's base frame unless named otherwise.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from tcfgui.core.dh import Robot
+from tcfgui.core.errors import InputError
 from tcfgui.core.ik import IKResult, solve_ik
 from tcfgui.core.robot_io import load_robot
 from tcfgui.core.transforms import transform_from_rotation_translation
-from tcfgui.sim.scene import ToolGeometry
+from tcfgui.sim.error_models import ErrorModel
+from tcfgui.sim.scene import ToolGeometry, tool_sample_points, transform_points
+from tcfgui.sim.tools import Tool
 
 #: Distance (mm) below which the tip counts as touching the spike.
 CONTACT_THRESHOLD_MM = 0.05
+#: Height (mm) and base radius (mm) of the reference spike's cone (as the 3D view draws it).
+SPIKE_HEIGHT_MM = 150.0
+SPIKE_RADIUS_MM = 15.0
+#: Spacing (mm) of the tool points checked against the spike.
+COLLISION_SPACING_MM = 3.0
+#: The error model of a cell without errors.
+NO_ERRORS = ErrorModel()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Cell:
-    """A robot, a hidden true tool and a reference spike.
+    """A robot (nominal and real), a hidden true tool and a reference spike.
 
     Attributes
     ----------
     robot : Robot
-        The simulated robot (its kinematics are also the controller's model here).
-    T_flange_tool : ndarray, shape (4, 4)
-        The true tool frame in the flange frame (mm), hidden from the trainee.
-    tool_geometry : ToolGeometry
-        What the 3D view draws of the tool (flange frame).
+        The controller's nominal model: jogs and the FK of captured joints use it.
+    tool : Tool
+        The tool on the flange; its ``T_flange_tool`` is the hidden truth.
     spike_tip_base : ndarray, shape (3,)
         The reference spike's tip in the base frame (mm).
     home_q : ndarray, shape (6,)
         The joints (rad) the robot starts at.
+    error_model : ErrorModel
+        Encoder noise, DH error of the real robot, jog error (:mod:`tcfgui.sim.error_models`).
+    distance_shown : bool
+        Whether the pendant shows the tip-to-spike distance (beginner) or hides it (advanced).
+    spike_height_mm, spike_radius_mm : float
+        The spike cone's height and base radius (mm).
     contact_threshold_mm : float
-        Tip-to-spike distance that counts as contact.
-    snap_touches : bool
-        Snap captures taken in contact exactly onto the spike (see the module docstring).
+        Tip-to-spike distance that counts as contact, and the largest penetration allowed.
+    real_robot : Robot
+        The physical robot, derived from ``robot`` and ``error_model`` (not a constructor field).
     """
 
     robot: Robot
-    T_flange_tool: NDArray[np.float64]
-    tool_geometry: ToolGeometry
+    tool: Tool
     spike_tip_base: NDArray[np.float64]
     home_q: NDArray[np.float64]
+    error_model: ErrorModel = NO_ERRORS
+    distance_shown: bool = True
+    spike_height_mm: float = SPIKE_HEIGHT_MM
+    spike_radius_mm: float = SPIKE_RADIUS_MM
     contact_threshold_mm: float = CONTACT_THRESHOLD_MM
-    snap_touches: bool = True
+    real_robot: Robot = field(init=False, repr=False)
+    _tool_points: NDArray[np.float64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        spike = np.array(self.spike_tip_base, dtype=float)
+        home = np.array(self.home_q, dtype=float)
+        if spike.shape != (3,) or not np.all(np.isfinite(spike)):
+            raise InputError(f"cell: spike_tip_base must be 3 finite numbers (mm), got {spike}")
+        if home.shape != (6,) or not self.robot.within_limits(home):
+            raise InputError(
+                f"cell: home_q must be 6 joint values within the limits of {self.robot.name}, "
+                f"got {np.degrees(home).round(1)}°"
+            )
+        object.__setattr__(self, "spike_tip_base", spike)
+        object.__setattr__(self, "home_q", home)
+        object.__setattr__(self, "real_robot", self.error_model.real_robot(self.robot))
+        points = tool_sample_points(self.tool.geometry, COLLISION_SPACING_MM)
+        object.__setattr__(self, "_tool_points", points)
+
+    @property
+    def T_flange_tool(self) -> NDArray[np.float64]:
+        """The true tool frame (4, 4) mm in the flange frame, hidden from the trainee."""
+        return self.tool.T_flange_tool
+
+    @property
+    def tool_geometry(self) -> ToolGeometry:
+        """What the 3D view draws of the tool (flange frame)."""
+        return self.tool.geometry
+
+    @property
+    def snap_touches(self) -> bool:
+        """True when captures in contact are snapped onto the spike (no jog error)."""
+        return not self.error_model.jog_error
 
     def tip_base(self, q: ArrayLike) -> NDArray[np.float64]:
-        """True tool tip (mm, base frame) for joints ``q`` (..., 6) rad; shape (..., 3)."""
-        T_base_flange = self.robot.fk(np.asarray(q, dtype=float))
+        """Real tool tip (mm, base frame) for joints ``q`` (..., 6) rad; shape (..., 3)."""
+        T_base_flange = self.real_robot.fk(np.asarray(q, dtype=float))
         return T_base_flange[..., :3, :3] @ self.T_flange_tool[:3, 3] + T_base_flange[..., :3, 3]
 
     def tip_distance(self, q: ArrayLike) -> NDArray[np.float64] | float:
-        """Distance (mm) from the true tip to the spike tip for joints ``q`` (..., 6) rad."""
+        """Distance (mm) from the real tip to the spike tip for joints ``q`` (..., 6) rad."""
         distance = np.linalg.norm(self.tip_base(q) - self.spike_tip_base, axis=-1)
         return float(distance) if np.ndim(distance) == 0 else distance
 
     def in_contact(self, q: ArrayLike) -> bool:
-        """True when the tip is within ``contact_threshold_mm`` of the spike."""
+        """True when the real tip is within ``contact_threshold_mm`` of the spike."""
         return bool(self.tip_distance(q) <= self.contact_threshold_mm)
 
-    def touch_joints(self, q: ArrayLike) -> NDArray[np.float64]:
-        """Joints to record for a capture at ``q`` (6,) rad.
+    def spike_depth_mm(self, points_base: ArrayLike) -> NDArray[np.float64]:
+        """Vertical depth (mm) of points (..., 3) below the spike's surface; 0 outside it."""
+        p = np.asarray(points_base, dtype=float) - self.spike_tip_base
+        below = -p[..., 2]
+        radial = np.hypot(p[..., 0], p[..., 1])
+        depth = below - radial * (self.spike_height_mm / self.spike_radius_mm)
+        inside = (below > 0.0) & (below < self.spike_height_mm) & (depth > 0.0)
+        return np.where(inside, depth, 0.0)
 
-        With ``snap_touches`` and the tip in contact, the joints that put the tip exactly on
-        the spike with the tool orientation of ``q`` held (IK refinement); otherwise ``q``.
+    def spike_penetration(self, q: ArrayLike) -> tuple[float, bool]:
+        """How deep (mm) the tool at joints ``q`` (6,) would be in the spike, and whether the
+        deepest point is the tool tip."""
+        T_base_flange = self.real_robot.fk(np.asarray(q, dtype=float))
+        depths = self.spike_depth_mm(transform_points(T_base_flange, self._tool_points))
+        deepest = float(depths.max())
+        tip_depth = float(self.spike_depth_mm(self.tip_base(q)))
+        return deepest, tip_depth >= deepest
+
+    def collision(self, q: ArrayLike) -> str | None:
+        """``None``, or a plain-words message when the tool at ``q`` (6,) rad passes into the spike.
+
+        Penetrations up to ``contact_threshold_mm`` are a touch, not a collision.
+        """
+        depth, at_tip = self.spike_penetration(q)
+        if depth <= self.contact_threshold_mm:
+            return None
+        part = "tip" if at_tip else "body"
+        return (
+            f"Stopped: the tool's {part} would go {depth:.2f} mm into the spike. "
+            "Jog back out, or approach with a smaller step."
+        )
+
+    def touch_joints(self, q: ArrayLike) -> NDArray[np.float64]:
+        """Joints of the robot after a capture at ``q`` (6,) rad.
+
+        Without jog error and with the tip in contact, the joints that put the real tip exactly
+        on the spike with the tool orientation of ``q`` held (IK refinement); otherwise ``q``.
         """
         q = np.array(q, dtype=float)
         if not (self.snap_touches and self.in_contact(q)):
             return q
-        T_base_tool = self.robot.fk(q) @ self.T_flange_tool
+        T_base_tool = self.real_robot.fk(q) @ self.T_flange_tool
         T_target = transform_from_rotation_translation(T_base_tool[:3, :3], self.spike_tip_base)
         result = self.solve_tool_pose(T_target, q)
         return np.array(result.q, dtype=float) if result.success else q
 
     def solve_tool_pose(self, T_base_tool: ArrayLike, q_seed: ArrayLike) -> IKResult:
-        """Joints that put the true tool frame at ``T_base_tool`` (4, 4) mm, by IK from ``q_seed``.
+        """Joints that put the real tool frame at ``T_base_tool`` (4, 4) mm, by IK from ``q_seed``.
 
         What the simulator (never the trainee) uses to demonstrate a procedure: touches of
         the spike from chosen orientations, orientation poses with the tool lined up.
         """
         return solve_ik(
-            self.robot,
+            self.real_robot,
             np.asarray(T_base_tool, dtype=float),
             np.asarray(q_seed, dtype=float),
             T_flange_tool=self.T_flange_tool,
@@ -110,15 +202,69 @@ class Cell:
         cell = self
         if T_flange_tool is not None:
             T = np.array(T_flange_tool, dtype=float)
-            cell = replace(cell, T_flange_tool=T, tool_geometry=ToolGeometry.pointer(T[:3, 3]))
+            tool = Tool(
+                name="poseset-truth",
+                title="Tool of the pose set",
+                description="The true tool stored in the pose set, drawn as a pointer.",
+                T_flange_tool=T,
+                geometry=ToolGeometry.pointer(T[:3, 3]),
+            )
+            cell = replace(cell, tool=tool)
         if spike_tip_base is not None:
             cell = replace(cell, spike_tip_base=np.array(spike_tip_base, dtype=float))
         return cell
 
     def with_robot(self, robot: Robot) -> Cell:
-        """The same tool and spike on another robot, starting at its clipped zero pose."""
-        home = np.clip(np.zeros(6), robot.q_min, robot.q_max)
-        return replace(self, robot=robot, home_q=home)
+        """The same tool and spike on another robot, starting at its home (or clipped zero) pose."""
+        return replace(self, robot=robot, home_q=_home_of(robot, None))
+
+
+def make_cell(
+    robot: Robot,
+    tool: Tool,
+    spike_tip_base: ArrayLike,
+    home_q: ArrayLike | None = None,
+    error_model: ErrorModel = NO_ERRORS,
+    distance_shown: bool = True,
+) -> Cell:
+    """A cell for ``robot`` (the nominal model) with ``tool`` and the spike at ``spike_tip_base``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The controller's nominal robot; the real one follows from ``error_model``.
+    tool : Tool
+        The tool on the flange (its true frame is hidden from the trainee).
+    spike_tip_base : array_like, shape (3,)
+        The spike's tip in the base frame (mm).
+    home_q : array_like, shape (6,), optional
+        Start joints (rad); default ``robot.home_q``, else zero clipped to the limits.
+    error_model : ErrorModel
+        Which errors the cell adds.
+    distance_shown : bool
+        Whether the pendant shows the tip-to-spike distance.
+
+    Raises
+    ------
+    InputError
+        The spike is not a finite point, or the home pose is outside the joint limits.
+    """
+    return Cell(
+        robot=robot,
+        tool=tool,
+        spike_tip_base=np.asarray(spike_tip_base, dtype=float),
+        home_q=_home_of(robot, home_q),
+        error_model=error_model,
+        distance_shown=distance_shown,
+    )
+
+
+def _home_of(robot: Robot, home_q: ArrayLike | None) -> NDArray[np.float64]:
+    if home_q is not None:
+        return np.array(home_q, dtype=float)
+    if robot.home_q is not None:
+        return np.array(robot.home_q, dtype=float)
+    return np.clip(np.zeros(6), robot.q_min, robot.q_max)
 
 
 def bent_pointer_tool() -> tuple[NDArray[np.float64], ToolGeometry]:
@@ -146,12 +292,18 @@ DEFAULT_HOME_Q_DEG = (10.0, 55.0, -80.0, -5.0, -80.0, 10.0)
 
 
 def default_cell() -> Cell:
-    """The pendant's cell until exercises exist: Staubli RX90, bent pointer, spike in front."""
+    """The pendant's cell outside exercises: Staubli RX90, bent pointer, spike in front."""
     T_flange_tool, geometry = bent_pointer_tool()
-    return Cell(
-        robot=load_robot("staubli-rx90"),
+    tool = Tool(
+        name="bent-pointer",
+        title="Bent pointer",
+        description="A pointer bent 100 mm out, its tip at (15, -10, 160) mm on the flange.",
         T_flange_tool=T_flange_tool,
-        tool_geometry=geometry,
-        spike_tip_base=np.array(DEFAULT_SPIKE_TIP_BASE),
+        geometry=geometry,
+    )
+    return make_cell(
+        load_robot("staubli-rx90"),
+        tool,
+        DEFAULT_SPIKE_TIP_BASE,
         home_q=np.radians(DEFAULT_HOME_Q_DEG),
     )

@@ -15,7 +15,7 @@ the frame-to-frame displacement on the first axis, so it is read from the frames
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,46 +29,112 @@ Mesh = tuple[FloatArray, NDArray[np.int64]]
 LINK_SEGMENT_COUNT = 13
 
 
+def _checked_polyline(points_flange: ArrayLike, radius_mm: float, what: str) -> FloatArray:
+    """A read-only (K, 3) polyline after checking its shape, values and ``radius_mm``."""
+    points = np.array(points_flange, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 2:
+        raise InputError(
+            f"{what}: points_flange must be a (K, 3) polyline with K >= 2, got shape {points.shape}"
+        )
+    if not np.all(np.isfinite(points)):
+        raise InputError(f"{what}: points_flange contains NaN or infinite values")
+    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    if np.any(lengths <= 0.0):
+        raise InputError(f"{what}: polyline segment {int(np.argmin(lengths)) + 1} has zero length")
+    if not (np.isfinite(radius_mm) and radius_mm > 0.0):
+        raise InputError(f"{what}: radius_mm must be > 0, got {radius_mm}")
+    points.flags.writeable = False
+    return points
+
+
+@dataclass(frozen=True)
+class PolylinePart:
+    """A round tool part: a cylinder of ``radius_mm`` swept along a polyline (flange frame, mm)."""
+
+    points_flange: FloatArray
+    radius_mm: float
+
+    def __post_init__(self):
+        points = _checked_polyline(self.points_flange, self.radius_mm, "tool part")
+        object.__setattr__(self, "points_flange", points)
+        object.__setattr__(self, "radius_mm", float(self.radius_mm))
+
+
+@dataclass(frozen=True)
+class BoxPart:
+    """A box-shaped tool part (a gripper finger, a housing).
+
+    Attributes
+    ----------
+    center_flange : ndarray, shape (3,)
+        Box centre in the flange frame (mm).
+    size_mm : ndarray, shape (3,)
+        Edge lengths along the box's own x, y, z axes (mm), each > 0.
+    R_flange_box : ndarray, shape (3, 3)
+        Orientation of the box axes in the flange frame (identity: aligned with the flange).
+    """
+
+    center_flange: FloatArray
+    size_mm: FloatArray
+    R_flange_box: FloatArray = field(default_factory=lambda: np.eye(3))
+
+    def __post_init__(self):
+        center = np.array(self.center_flange, dtype=float)
+        size = np.array(self.size_mm, dtype=float)
+        R = np.array(self.R_flange_box, dtype=float)
+        if center.shape != (3,) or not np.all(np.isfinite(center)):
+            raise InputError(f"box part: center_flange must be 3 finite numbers, got {center}")
+        if size.shape != (3,) or not np.all(np.isfinite(size)) or np.any(size <= 0.0):
+            raise InputError(f"box part: size_mm must be 3 numbers > 0, got {size}")
+        if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-9):
+            raise InputError("box part: R_flange_box must be a 3x3 rotation matrix")
+        for key, value in (("center_flange", center), ("size_mm", size), ("R_flange_box", R)):
+            value.flags.writeable = False
+            object.__setattr__(self, key, value)
+
+
 @dataclass(frozen=True)
 class ToolGeometry:
-    """The visible shape of a tool: a swept cylinder along a polyline with a cone at the tip.
+    """The visible shape of a tool: a tip polyline ending in a cone at the TCP, plus parts.
 
     Attributes
     ----------
     points_flange : ndarray, shape (K, 3)
-        Polyline in the flange frame (mm), K >= 2, from the flange face to the tip; the last
-        point is the tool centre point.
+        The tip part: a polyline in the flange frame (mm), K >= 2, swept as a cylinder that
+        ends in a cone; its last point is the tool centre point.
     radius_mm : float
-        Radius of the tool body (mm).
+        Radius of the tip part (mm).
+    parts : tuple of PolylinePart or BoxPart
+        Further solid parts of the tool (bodies, housings, fingers), flange frame.
     """
 
     points_flange: FloatArray
     radius_mm: float = 6.0
+    parts: tuple[PolylinePart | BoxPart, ...] = ()
 
     def __post_init__(self):
-        points = np.array(self.points_flange, dtype=float)
-        if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 2:
-            raise InputError(
-                f"tool geometry: points_flange must be a (K, 3) polyline with K >= 2, "
-                f"got shape {points.shape}"
-            )
-        if not np.all(np.isfinite(points)):
-            raise InputError("tool geometry: points_flange contains NaN or infinite values")
-        lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
-        if np.any(lengths <= 0.0):
-            raise InputError(
-                f"tool geometry: polyline segment {int(np.argmin(lengths)) + 1} has zero length"
-            )
-        if not (np.isfinite(self.radius_mm) and self.radius_mm > 0.0):
-            raise InputError(f"tool geometry: radius_mm must be > 0, got {self.radius_mm}")
-        points.flags.writeable = False
+        points = _checked_polyline(self.points_flange, self.radius_mm, "tool geometry")
+        parts = tuple(self.parts)
+        for k, part in enumerate(parts):
+            if not isinstance(part, (PolylinePart, BoxPart)):
+                raise InputError(
+                    f"tool geometry: part {k + 1} must be a PolylinePart or BoxPart, "
+                    f"got {type(part).__name__}"
+                )
         object.__setattr__(self, "points_flange", points)
         object.__setattr__(self, "radius_mm", float(self.radius_mm))
+        object.__setattr__(self, "parts", parts)
 
     @property
     def tcp_flange(self) -> FloatArray:
         """The tool tip (mm, flange frame), shape (3,)."""
         return self.points_flange[-1].copy()
+
+    @property
+    def tip_cone_length_mm(self) -> float:
+        """Length (mm) of the cone that ends the tip part at the TCP."""
+        last = float(np.linalg.norm(self.points_flange[-1] - self.points_flange[-2]))
+        return min(4.0 * self.radius_mm, 0.6 * last)
 
     @classmethod
     def pointer(cls, p_tcp: ArrayLike, radius_mm: float = 6.0) -> ToolGeometry:
@@ -183,15 +249,45 @@ def cone_mesh(
     return vertices, faces
 
 
+def box_mesh(center: ArrayLike, size: ArrayLike, R: ArrayLike | None = None) -> Mesh:
+    """Closed box of edge lengths ``size`` (3,) mm about ``center`` (3,), axes ``R`` (3, 3).
+
+    Each face has its own four vertices (sharp edges under smooth shading). Returns vertices
+    ``(24, 3)`` and faces ``(12, 3)``.
+    """
+    R = np.eye(3) if R is None else np.asarray(R, dtype=float)
+    half = 0.5 * np.asarray(size, dtype=float)
+    quads = []
+    for axis in range(3):
+        u, v = (axis + 1) % 3, (axis + 2) % 3
+        for sign in (1.0, -1.0):
+            corners = np.zeros((4, 3))
+            corners[:, axis] = sign
+            corners[:, u] = [-1.0, 1.0, 1.0, -1.0]
+            corners[:, v] = [-1.0, -1.0, 1.0, 1.0]
+            quads.append(corners if sign > 0 else corners[::-1])
+    vertices = np.concatenate(quads) * half @ R.T + np.asarray(center, dtype=float)
+    base = 4 * np.arange(6)[:, None, None]
+    faces = (base + np.array([[0, 1, 2], [0, 2, 3]])).reshape(-1, 3)
+    return vertices, faces
+
+
+def _part_mesh(part: PolylinePart | BoxPart, sides: int) -> Mesh:
+    if isinstance(part, BoxPart):
+        return box_mesh(part.center_flange, part.size_mm, part.R_flange_box)
+    points = part.points_flange
+    return cylinder_mesh(points[:-1], points[1:], part.radius_mm, sides)
+
+
 def tool_mesh(
     geometry: ToolGeometry, T_base_flange: ArrayLike | None = None, sides: int = 16
 ) -> Mesh:
-    """Mesh of a tool: cylinders along its polyline and a cone ending at the TCP.
+    """Mesh of a tool: its parts, and cylinders along the tip polyline with a cone at the TCP.
 
     Parameters
     ----------
     geometry : ToolGeometry
-        The tool's polyline (flange frame) and radius.
+        The tool's tip polyline and further parts (flange frame).
     T_base_flange : array_like, shape (4, 4), optional
         Where to place the mesh; None keeps it in the flange frame (the 3D view meshes once and
         moves it by its item transform).
@@ -207,13 +303,13 @@ def tool_mesh(
     points = geometry.points_flange
     r = geometry.radius_mm
     direction = points[-1] - points[-2]
-    last_length = float(np.linalg.norm(direction))
-    cone_length = min(4.0 * r, 0.6 * last_length)
-    cone_base = points[-1] - direction / last_length * cone_length
+    cone_length = geometry.tip_cone_length_mm
+    cone_base = points[-1] - direction / np.linalg.norm(direction) * cone_length
     starts = points[:-1]
     ends = np.concatenate([points[1:-1], cone_base[None]])
     vertices, faces = concatenate_meshes(
         [
+            *(_part_mesh(part, sides) for part in geometry.parts),
             cylinder_mesh(starts, ends, r, sides),
             cone_mesh(points[-1], cone_length, r, axis=direction, sides=sides),
         ]
@@ -221,6 +317,54 @@ def tool_mesh(
     if T_base_flange is not None:
         vertices = transform_points(T_base_flange, vertices)
     return vertices, faces
+
+
+def _polyline_samples(points: FloatArray, spacing: float) -> tuple[FloatArray, FloatArray]:
+    """Points along a polyline about every ``spacing`` mm, and the unit direction at each."""
+    centres, directions = [points[-1:]], [points[-1:] - points[-2:-1]]
+    for p0, p1 in zip(points[:-1], points[1:], strict=True):
+        n = max(1, int(np.ceil(np.linalg.norm(p1 - p0) / spacing)))
+        t = np.arange(n)[:, None] / n
+        centres.append(p0 + t * (p1 - p0))
+        directions.append(np.broadcast_to(p1 - p0, (n, 3)))
+    directions = np.concatenate(directions)
+    return np.concatenate(centres), directions / np.linalg.norm(directions, axis=1, keepdims=True)
+
+
+def _rings(centres: FloatArray, directions: FloatArray, radii: FloatArray) -> FloatArray:
+    """The centres and eight points round each on its circle of ``radii``; shape (9 M, 3)."""
+    ring = _ring(centres, perpendicular_frames(directions), radii, 8).reshape(-1, 3)
+    return np.concatenate([centres, ring])
+
+
+def _box_samples(part: BoxPart, spacing: float) -> FloatArray:
+    """Points on the surface of a box part about ``spacing`` mm apart (flange frame)."""
+    axes = [np.linspace(-0.5, 0.5, max(2, int(np.ceil(s / spacing)) + 1)) for s in part.size_mm]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    surface = grid[np.any(np.abs(grid) == 0.5, axis=1)]
+    return surface * part.size_mm @ part.R_flange_box.T + part.center_flange
+
+
+def tool_sample_points(geometry: ToolGeometry, spacing_mm: float = 2.0) -> FloatArray:
+    """Points on and inside the tool (flange frame, mm) for collision checks, shape (M, 3).
+
+    The axis of each round part with eight points round it on its surface (the tip cone's
+    radius tapering to zero at the TCP, which is always included), and the surface of each box,
+    about ``spacing_mm`` apart.
+    """
+    samples = []
+    for part in geometry.parts:
+        if isinstance(part, BoxPart):
+            samples.append(_box_samples(part, spacing_mm))
+        else:
+            centres, directions = _polyline_samples(part.points_flange, spacing_mm)
+            samples.append(_rings(centres, directions, np.full(len(centres), part.radius_mm)))
+    centres, directions = _polyline_samples(geometry.points_flange, spacing_mm)
+    to_tip = np.linalg.norm(centres - geometry.tcp_flange, axis=1)
+    cone = geometry.tip_cone_length_mm
+    radii = geometry.radius_mm * np.minimum(1.0, to_tip / cone)
+    samples.append(_rings(centres, directions, radii))
+    return np.concatenate(samples)
 
 
 def triad_mesh(length: float = 1.0, radius: float = 0.03, sides: int = 12):

@@ -10,6 +10,7 @@ from numpy.testing import assert_allclose
 
 from tcfgui.core.transforms import orthonormality_error, rotation_angle_between
 from tcfgui.sim.cell import CONTACT_THRESHOLD_MM, default_cell
+from tcfgui.sim.error_models import ErrorModel
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +75,9 @@ def test_touch_out_of_contact_or_without_snap_keeps_the_joints(cell):
     q = cell.home_q
     far = _cell_touching_at(cell, q, [0.0, 0.0, 1.0])
     assert_allclose(far.touch_joints(q), q, atol=0)
-    no_snap = replace(_cell_touching_at(cell, q, [0.0, 0.0, 0.01]), snap_touches=False)
+    no_snap = replace(
+        _cell_touching_at(cell, q, [0.0, 0.0, 0.01]), error_model=ErrorModel(jog_error=True)
+    )
     assert_allclose(no_snap.touch_joints(q), q, atol=0)
 
 
