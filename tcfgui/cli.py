@@ -2,6 +2,7 @@
 
 Exit codes (DESIGN.md §4.3): 0 success; 2 invalid input (one line on stderr
 naming file and field, no traceback); 3 the pose set cannot determine the tool.
+``tcfgui grade`` adds 1: some pose-set files could not be graded (their rows say why).
 """
 
 from __future__ import annotations
@@ -16,7 +17,16 @@ import numpy as np
 from tcfgui import __version__
 from tcfgui.core.errors import DegeneratePoseSetError, InputError
 
-EXIT_OK, EXIT_INPUT, EXIT_DEGENERATE = 0, 2, 3
+EXIT_OK, EXIT_SOME_UNGRADED, EXIT_INPUT, EXIT_DEGENERATE = 0, 1, 2, 3
+
+GRADE_EPILOG = """exit codes:
+  0  every pose-set file was graded (whether the trainees passed or not)
+  1  some files could not be graded (unreadable, invalid, another robot): their rows
+     carry the error, the other files are graded and the CSV is still written
+  2  the exercise file or the arguments are invalid (nothing graded)
+
+A pose set that cannot determine the tool (too few or too similar touches) is graded
+as not passed, with the reason in its row."""
 
 
 class UsageError(InputError):
@@ -67,6 +77,18 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_grade(args: argparse.Namespace) -> int:
+    from tcfgui.sim.exercise import load_exercise
+    from tcfgui.sim.grading import format_table, grade_files, write_csv
+
+    exercise = load_exercise(args.exercise)
+    rows = grade_files(exercise, args.posesets, method=args.method)
+    print(format_table(rows))
+    if args.csv:
+        write_csv(rows, args.csv)
+    return EXIT_OK if all(row.graded for row in rows) else EXIT_SOME_UNGRADED
+
+
 def _parse_number(text: str, where: str) -> float:
     try:
         value = float(text)
@@ -103,14 +125,26 @@ def _command_parser() -> _Parser:
     export.add_argument("--method", choices=methods, default="pivot")
     export.add_argument("--name", default="tool1", help="tool name in the exported program text")
     export.set_defaults(run=_cmd_export)
+
+    grade = sub.add_parser(
+        "grade",
+        help="score saved pose sets against an exercise's hidden truth",
+        epilog=GRADE_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    grade.add_argument("exercise", help="built-in exercise name or exercise JSON file")
+    grade.add_argument("posesets", nargs="+", metavar="POSESET", help="pose-set files to grade")
+    grade.add_argument("--csv", metavar="FILE", help="also write the table as CSV (atomically)")
+    grade.add_argument("--method", choices=methods, default="pivot")
+    grade.set_defaults(run=_cmd_grade)
     return parser
 
 
 def _gui_parser() -> _Parser:
     parser = _Parser(
         prog="tcfgui",
-        description="Robot tool-frame (TCP) calibration trainer. Sub-commands: fk, solve, export "
-        "(tcfgui COMMAND --help).",
+        description="Robot tool-frame (TCP) calibration trainer. Sub-commands: fk, solve, export, "
+        "grade (tcfgui COMMAND --help).",
     )
     parser.add_argument("--version", action="version", version=f"tcfgui {__version__}")
     parser.add_argument("file", nargs="?", help="pose-set file to open")
@@ -124,7 +158,7 @@ def _run_gui(args: argparse.Namespace) -> int:
     return run_gui(args.file, screenshot=args.screenshot)
 
 
-SUBCOMMANDS = ("fk", "solve", "export")
+SUBCOMMANDS = ("fk", "solve", "export", "grade")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
