@@ -122,3 +122,16 @@ def test_without_an_undo_stack_edits_go_straight_to_the_controller(qtbot):
     assert [p.label for p in controller.session.poses] == ["P1"]
     click(qtbot, panel.redo_button)
     assert controller.session.poses == []
+
+
+def test_training_menu_opens_one_wizard_on_the_windows_undo_stack(make_main_window):
+    from tcfgui.ui import training_actions
+
+    window = make_main_window()
+    wizard = training_actions.open_wizard(window)
+    assert training_actions.open_wizard(window) is wizard and wizard.isVisible()
+    move_to(window.controller, R_DOWN, window.controller.session.cell.spike_tip_base)
+    wizard.capture_step()
+    assert [p.label for p in window.controller.session.poses] == ["P1"]
+    window.undo_stack.undo()
+    assert window.controller.session.poses == []
