@@ -2,12 +2,22 @@
 
 Layout: jog panel on the left, the 3D cell view in the middle (with its view toolbar), the
 captured poses above the results on the right, and a status line with the TCP pose. The window
-owns the menus (File, Edit, Robot, View), the undo stack and the unsaved-changes prompt; the
-panels own their widgets and talk to the :class:`SessionController`.
+owns the menus (File, Edit, Robot, View, Exercise; the Training menu comes from
+:mod:`tcfgui.ui.training_actions`), the undo stack and the unsaved-changes prompt; the panels
+own their widgets and talk to the :class:`SessionController`.
+
+Exercise mode (Exercise ▸ Start exercise…): a banner above the panels names the exercise and
+the trainee, the exercise panel below the jog panel shows the instructions and the trainee's
+label, the training panel below the 3D view the contact indicator, the capture advice and,
+after a solve, the residual next to the true error; Submit scores the poses and shows the
+score dialog. The true tool frame is never displayed before Submit. Public attributes other
+modules use: ``controller``, ``undo_stack``, ``exercise``, ``last_score``, ``exercise_panel``,
+``training_panel``, ``score_dialog``.
 """
 
 from __future__ import annotations
 
+import html
 from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt
@@ -25,21 +35,26 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from tcfgui.core.errors import InputError
+from tcfgui.core.errors import InputError, TcfguiError
 from tcfgui.core.exports import pose_in_vendor_convention
 from tcfgui.core.robot_io import builtin_robot_names, load_robot
+from tcfgui.ui import training_actions
+from tcfgui.ui.exercise_dialog import ExerciseDialog
 from tcfgui.ui.export_dialog import ExportDialog
 from tcfgui.ui.jog_panel import JogPanel
 from tcfgui.ui.pose_table import PoseTablePanel
 from tcfgui.ui.results_panel import ResultsPanel
 from tcfgui.ui.scene3d import Scene3D
+from tcfgui.ui.score_dialog import ScoreDialog
 from tcfgui.ui.session_controller import SessionController
+from tcfgui.ui.training_panel import ExerciseInfoPanel, TrainingPanel
 
 POSESET_FILTER = "Pose sets (*.tcfposes.json *.json);;All files (*)"
 ROBOT_FILTER = "Robot files (*.json);;All files (*)"
 RECENT_KEY, MAX_RECENT = "recent_files", 8
 MAGNIFICATIONS = (1, 10, 100, 1000, 10000)
 DEFAULT_SIZE = (1500, 950)
+BANNER_STYLE = "background:#1f4e79; color:white; padding:4px 8px; font-size:11pt"
 
 
 class MainWindow(QMainWindow):
@@ -69,12 +84,27 @@ class MainWindow(QMainWindow):
         self.scene = Scene3D(use_opengl=use_opengl)
         self.pose_panel = PoseTablePanel(self.controller, self.undo_stack)
         self.results_panel = ResultsPanel(self.controller)
+        self.training_panel = TrainingPanel(self.controller)
+        self.exercise_panel = ExerciseInfoPanel(self.controller)
+        self.score_dialog: ScoreDialog | None = None
         self._build_layout()
         self._build_status_line()
         self._build_menus()
+        training_actions.install(self)
         self._connect()
         self._on_controller_session_replaced()
+        self._on_controller_exercise_changed()
         self.resize(*DEFAULT_SIZE)
+
+    @property
+    def exercise(self):
+        """The running :class:`~tcfgui.sim.exercise.Exercise`, or None in free practice."""
+        return self.controller.exercise
+
+    @property
+    def last_score(self):
+        """The :class:`~tcfgui.sim.scoring.Score` of the last Submit in this exercise, or None."""
+        return self.controller.last_score
 
     # -- building ------------------------------------------------------------------------
 
@@ -87,13 +117,32 @@ class MainWindow(QMainWindow):
         right.addWidget(_titled("Captured poses", self.pose_panel))
         right.addWidget(_titled("Identified tool", self.results_panel))
         right.setSizes([380, 520])
+        left = QSplitter(Qt.Orientation.Vertical)
+        left.addWidget(jog_scroll)
+        left.addWidget(self.exercise_panel)
+        left.setStretchFactor(0, 1)
+        left.setSizes([560, 330])
+        middle = QSplitter(Qt.Orientation.Vertical)
+        middle.addWidget(self._build_view_area())
+        middle.addWidget(self.training_panel)
+        middle.setStretchFactor(0, 1)
+        middle.setSizes([560, 330])
         splitter = QSplitter(Qt.Orientation.Horizontal)
-        splitter.addWidget(jog_scroll)
-        splitter.addWidget(self._build_view_area())
+        splitter.addWidget(left)
+        splitter.addWidget(middle)
         splitter.addWidget(right)
         splitter.setStretchFactor(1, 1)
         splitter.setSizes([320, 610, 570])
-        self.setCentralWidget(splitter)
+        self.banner = QLabel()
+        self.banner.setStyleSheet(BANNER_STYLE)
+        self.banner.setWordWrap(True)
+        central = QWidget()
+        layout = QVBoxLayout(central)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.banner)
+        layout.addWidget(splitter, 1)
+        self.setCentralWidget(central)
 
     def _build_view_area(self) -> QWidget:
         bar = QToolBar("View")
@@ -174,6 +223,10 @@ class MainWindow(QMainWindow):
                 lambda _=False, n=name: self.scene.set_view_preset(n)
             )
         view.addAction("Focus on spike").triggered.connect(self.scene.focus_on_spike)
+        exercise = self.menuBar().addMenu("E&xercise")
+        self._add_action(exercise, "start_exercise", "&Start exercise…", self.start_exercise_dialog)
+        self._add_action(exercise, "submit", "S&ubmit for scoring", self.submit_exercise)
+        self._add_action(exercise, "leave_exercise", "&Leave exercise", self.leave_exercise)
         self._refresh_recent_menu()
 
     def _add_action(self, menu, key: str, text: str, slot, shortcut=None) -> QAction:
@@ -192,6 +245,8 @@ class MainWindow(QMainWindow):
         c.session_replaced.connect(self._on_controller_session_replaced)
         c.file_state_changed.connect(self._update_title)
         c.status_reported.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        c.exercise_changed.connect(self._on_controller_exercise_changed)
+        self.training_panel.submit_requested.connect(self.submit_exercise)
         self.pose_panel.pose_selected.connect(lambda _row: self._update_tips())
         self.results_panel.export_requested.connect(self.open_export_dialog)
 
@@ -202,7 +257,11 @@ class MainWindow(QMainWindow):
         self.undo_stack.clear()
         self.scene.set_robot(session.robot)
         self.scene.set_tool(session.cell.tool_geometry)
-        self.scene.set_spike(session.cell.spike_tip_base)
+        height = getattr(session.cell, "spike_height_mm", None)
+        if height is None:
+            self.scene.set_spike(session.cell.spike_tip_base)
+        else:
+            self.scene.set_spike(session.cell.spike_tip_base, height)
         self._on_controller_joints_changed()
         self._on_controller_solution_changed()
         self._update_title()
@@ -232,13 +291,75 @@ class MainWindow(QMainWindow):
         self.status_labels["tcp"].setText(f"TCP (base, mm): {xyz}   {rot}")
         self.status_labels["tool"].setText(f"Tool: {session.tool_name}  Frame: {session.jog_frame}")
         self.status_labels["singularity"].setText(f"Singularity {session.singularity():.3f}")
-        self.status_labels["spike"].setText(f"Tip → spike {session.tip_distance():.3f} mm")
+        self.status_labels["spike"].setText(_spike_text(session))
 
     def _update_title(self) -> None:
         session = self.controller.session
         name = session.path.name if session.path is not None else "untitled"
-        self.setWindowTitle(f"tcfgui — {name}{' *' if session.dirty else ''}")
+        exercise = self.controller.exercise
+        prefix = "" if exercise is None else f"Exercise: {exercise.title} — "
+        self.setWindowTitle(f"tcfgui — {prefix}{name}[*]")
         self.setWindowModified(session.dirty)
+
+    def _on_controller_exercise_changed(self) -> None:
+        exercise = self.controller.exercise
+        self.training_panel.setVisible(exercise is not None)
+        self.exercise_panel.setVisible(exercise is not None)
+        self.banner.setVisible(exercise is not None)
+        self.actions["submit"].setEnabled(exercise is not None)
+        self.actions["leave_exercise"].setEnabled(exercise is not None)
+        if exercise is not None:
+            trainee = self.controller.trainee or "(no name yet)"
+            self.banner.setText(
+                f"<b>Exercise: {html.escape(exercise.title)}</b> — {exercise.level} — "
+                f"robot {html.escape(exercise.robot)}, tool {html.escape(exercise.tool)} "
+                f"(true frame hidden) — trainee {html.escape(trainee)}"
+            )
+        self._update_title()
+        self._update_status_line()
+
+    # -- exercises -----------------------------------------------------------------------
+
+    def start_exercise_dialog(self) -> None:
+        """Exercise ▸ Start exercise…: choose one, give the trainee's name, start it."""
+        if not self.maybe_save():
+            return
+        current = self.exercise.name if self.exercise is not None else None
+        dialog = ExerciseDialog(self.controller.trainee, current, self)
+        if dialog.exec() == ExerciseDialog.DialogCode.Accepted:
+            self.start_exercise(dialog.selected_exercise(), dialog.trainee())
+
+    def start_exercise(self, exercise, trainee: str | None = None) -> None:
+        """Start ``exercise`` for ``trainee`` (None keeps the current name)."""
+        self.controller.start_exercise(exercise, trainee)
+
+    def submit_exercise(self):
+        """Exercise ▸ Submit: score the poses, show the score dialog, return the Score."""
+        if self.exercise is None:
+            QMessageBox.information(
+                self, "No exercise", "Start an exercise first: Exercise ▸ Start exercise…"
+            )
+            return None
+        try:
+            score = self.controller.submit()
+        except TcfguiError as err:
+            QMessageBox.critical(self, "Cannot score the poses", str(err))
+            return None
+        solution = self.controller.session.solution
+        identified = None if solution is None else solution.T_flange_tool[:3, 3]
+        if self.score_dialog is not None:
+            self.score_dialog.close()
+        self.score_dialog = ScoreDialog(
+            score, self.exercise, identified, self.exercise.T_flange_tool_truth[:3, 3], self
+        )
+        self.score_dialog.open()
+        verdict = "passed" if score.passed else "failed"
+        self.statusBar().showMessage(f"Submitted: {verdict}", 8000)
+        return score
+
+    def leave_exercise(self) -> None:
+        """Exercise ▸ Leave exercise: free practice again (same cell, poses kept)."""
+        self.controller.leave_exercise()
 
     # -- files ---------------------------------------------------------------------------
 
@@ -370,6 +491,15 @@ class MainWindow(QMainWindow):
             event.accept()
         else:
             event.ignore()
+
+
+def _spike_text(session) -> str:
+    """Status-line contact text: the distance, or only contact / no contact when hidden."""
+    cell = session.cell
+    distance = session.tip_distance()
+    if getattr(cell, "distance_shown", True):
+        return f"Tip → spike {distance:.3f} mm"
+    return "Tip → spike: " + ("contact" if distance <= cell.contact_threshold_mm else "no contact")
 
 
 def _titled(title: str, widget: QWidget) -> QWidget:

@@ -9,7 +9,13 @@ calls the session and then tells everybody what changed. Signals are past-tense 
 - ``tool_changed``: the active tool or the jog frame changed;
 - ``session_replaced``: New/Open put a new session (and maybe robot) in place;
 - ``file_state_changed``: the file path or the unsaved-changes flag changed;
-- ``status_reported(str)``: a message for the status line (failed jog, limit hit ...).
+- ``status_reported(str)``: a message for the status line (failed jog, limit hit ...);
+- ``exercise_changed``: an exercise was started or left (``exercise``, ``trainee``);
+- ``score_changed``: Submit scored the session (``last_score``), or a new start cleared it.
+
+Exercise mode. :meth:`start_exercise` puts the exercise's cell (robot, tool with its true frame
+hidden, spike, error model) in place and tags the pose set's ``meta`` with the exercise name and
+the trainee's label; :meth:`submit` scores the captured poses against the hidden truth.
 """
 
 from __future__ import annotations
@@ -19,8 +25,11 @@ from pathlib import Path
 import numpy as np
 from PySide6.QtCore import QObject, Signal
 
-from tcfgui.core.poseset import Pose
+from tcfgui.core.errors import TcfguiError
+from tcfgui.core.poseset import Pose, load_poseset
 from tcfgui.sim.cell import Cell
+from tcfgui.sim.exercise import Exercise, cell_from_exercise, load_exercise
+from tcfgui.sim.scoring import Score, score_poseset
 from tcfgui.sim.session import Session
 
 
@@ -34,11 +43,16 @@ class SessionController(QObject):
     session_replaced = Signal()
     file_state_changed = Signal()
     status_reported = Signal(str)
+    exercise_changed = Signal()
+    score_changed = Signal()
 
     def __init__(self, session: Session | None = None, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self._session = session if session is not None else Session()
         self.auto_solve = True
+        self.exercise: Exercise | None = None
+        self.trainee = ""
+        self.last_score: Score | None = None
 
     @property
     def session(self) -> Session:
@@ -157,23 +171,125 @@ class SessionController(QObject):
     # -- session files -------------------------------------------------------------------
 
     def new_session(self, cell: Cell | None = None) -> None:
-        """Start an empty session (on ``cell``, else on the current cell)."""
-        self._replace(Session(cell if cell is not None else self._session.cell))
+        """Start an empty session (on ``cell``, else on the current cell).
+
+        In an exercise, a new session on the exercise's cell stays in the exercise; another
+        cell (a different robot) leaves it.
+        """
+        changed = self._assign_exercise(None if cell is not None else self.exercise)
+        session = Session(cell if cell is not None else self._session.cell)
+        session.set_method(self._session.method)
+        self._tag(session)
+        self._replace(session, changed)
 
     def open(self, path: str | Path) -> None:
-        """Open a pose-set file; raises :class:`InputError` and keeps the session when invalid."""
-        session = Session.open(path, self._session.cell)
+        """Open a pose-set file; raises :class:`InputError` and keeps the session when invalid.
+
+        A file saved in an exercise (``meta.exercise`` names a built-in or the current
+        exercise) resumes that exercise, with the trainee label it carries; any other file
+        leaves exercise mode.
+        """
+        poseset = load_poseset(path)
+        exercise = self._exercise_named(poseset.meta.get("exercise"))
+        cell = cell_from_exercise(exercise) if exercise is not None else self._session.cell
+        session = Session.from_poseset(poseset, cell, path)
         session.set_method(self._session.method)
-        self._replace(session)
+        if exercise is not None:
+            trainee = poseset.meta.get("trainee")
+            self.trainee = trainee if isinstance(trainee, str) else self.trainee
+        changed = self._assign_exercise(exercise)
+        self._tag(session)
+        session.dirty = False
+        self._replace(session, changed)
+
+    def _exercise_named(self, name) -> Exercise | None:
+        if not isinstance(name, str) or not name:
+            return None
+        if self.exercise is not None and self.exercise.name == name:
+            return self.exercise
+        try:
+            return load_exercise(name)
+        except TcfguiError:
+            return None
 
     def save(self, path: str | Path) -> None:
         """Save the poses to ``path``."""
         self._session.save(path)
         self.file_state_changed.emit()
 
-    def _replace(self, session: Session) -> None:
+    # -- exercises -----------------------------------------------------------------------
+
+    def start_exercise(self, exercise: Exercise, trainee: str | None = None) -> None:
+        """Start ``exercise``: its cell (true tool hidden), an empty pose list, no score yet.
+
+        ``trainee`` (None keeps the current label) goes into the saved pose set's
+        ``meta.trainee``; the exercise's name into ``meta.exercise``.
+        """
+        if trainee is not None:
+            self.trainee = trainee.strip()
+        self._assign_exercise(exercise)
+        self.last_score = None
+        session = Session(cell_from_exercise(exercise))
+        session.set_method(self._session.method)
+        self._tag(session)
+        self._replace(session, exercise_changed=True)
+        self.status_reported.emit(f"Exercise started: {exercise.title}")
+
+    def leave_exercise(self) -> None:
+        """Back to free practice on the same cell (the poses are kept, untagged)."""
+        if self._assign_exercise(None):
+            self._session.meta.pop("exercise", None)
+            self._session.meta.pop("trainee", None)
+            self._emit_exercise_changed()
+
+    def set_trainee(self, trainee: str) -> None:
+        """Change the trainee's label written into ``meta.trainee``."""
+        self.trainee = trainee.strip()
+        if self.exercise is not None and self._session.meta.get("trainee") != self.trainee:
+            self._tag(self._session)
+            self._session.dirty = True
+            self.file_state_changed.emit()
+        self.exercise_changed.emit()
+
+    def submit(self) -> Score:
+        """Score the captured poses against the exercise's hidden truth; keep ``last_score``.
+
+        Raises ``RuntimeError`` outside an exercise (the UI only offers Submit inside one).
+        A pose set that cannot determine the tool gives a failed score with the reason.
+        """
+        if self.exercise is None:
+            raise RuntimeError("submit: no exercise is running")
+        score = score_poseset(
+            self.exercise, self._session.to_poseset(), method=self._session.method
+        )
+        self.last_score = score
+        self.score_changed.emit()
+        return score
+
+    def _assign_exercise(self, exercise: Exercise | None) -> bool:
+        """Set ``exercise`` (dropping the last score when it changes); True when it changed."""
+        changed = exercise is not self.exercise
+        self.exercise = exercise
+        if changed:
+            self.last_score = None
+        return changed
+
+    def _emit_exercise_changed(self) -> None:
+        self.exercise_changed.emit()
+        self.score_changed.emit()
+
+    def _tag(self, session: Session) -> None:
+        """Write the exercise's name and the trainee into ``session.meta`` (in an exercise)."""
+        if self.exercise is None:
+            return
+        session.meta["exercise"] = self.exercise.name
+        session.meta["trainee"] = self.trainee
+
+    def _replace(self, session: Session, exercise_changed: bool = False) -> None:
         self._session = session
         session.solve()
+        if exercise_changed:
+            self._emit_exercise_changed()
         self.session_replaced.emit()
         self.joints_changed.emit()
         self.tool_changed.emit()

@@ -1,0 +1,174 @@
+"""Choose an exercise: the shipped exercises by level, their instructions, the trainee's name.
+
+The list shows each built-in exercise as "level — title"; the pane beside it its instructions,
+robot, tool, error model and tolerances (never the true tool frame). An exercise file that
+fails to load is listed, disabled, with the reason. The trainee's name is asked here once and
+stays editable in the training panel.
+"""
+
+from __future__ import annotations
+
+import html
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QListWidget,
+    QListWidgetItem,
+    QTextBrowser,
+    QVBoxLayout,
+    QWidget,
+)
+
+from tcfgui.core.errors import TcfguiError
+from tcfgui.sim.exercise import Exercise, builtin_exercise_names, load_exercise
+
+LEVELS = ("beginner", "intermediate", "advanced")
+
+
+def builtin_exercises() -> list[tuple[str, Exercise | None, str]]:
+    """``(name, exercise or None, error text)`` for every built-in exercise, easiest first."""
+    entries = []
+    for name in builtin_exercise_names():
+        try:
+            entries.append((name, load_exercise(name), ""))
+        except TcfguiError as err:
+            entries.append((name, None, str(err)))
+
+    def order(entry):
+        exercise = entry[1]
+        level = exercise.level if exercise is not None else ""
+        return (LEVELS.index(level) if level in LEVELS else len(LEVELS), entry[0])
+
+    return sorted(entries, key=order)
+
+
+class ExerciseDialog(QDialog):
+    """Pick an exercise and say who you are.
+
+    Parameters
+    ----------
+    trainee : str
+        The name to start with (the last one used).
+    current : str or None
+        The name of the running exercise, selected first.
+    """
+
+    def __init__(
+        self, trainee: str = "", current: str | None = None, parent: QWidget | None = None
+    ) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Start exercise")
+        self.list = QListWidget()
+        self.details = QTextBrowser()
+        self.details.setOpenLinks(False)
+        for name, exercise, error in builtin_exercises():
+            self.list.addItem(_item(name, exercise, error))
+        self.list.currentItemChanged.connect(self._on_current_changed)
+        self.list.itemDoubleClicked.connect(lambda _item: self._accept_if_valid())
+        self.trainee_edit = QLineEdit(trainee)
+        self.trainee_edit.setPlaceholderText("your name (written into the saved pose set)")
+        self.buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+        )
+        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText("Start")
+        self.buttons.accepted.connect(self._accept_if_valid)
+        self.buttons.rejected.connect(self.reject)
+        self._build_layout()
+        self._select(current)
+        self.resize(820, 480)
+
+    def _build_layout(self) -> None:
+        panes = QHBoxLayout()
+        panes.addWidget(self.list, 2)
+        panes.addWidget(self.details, 3)
+        name_row = QHBoxLayout()
+        name_row.addWidget(QLabel("Trainee"))
+        name_row.addWidget(self.trainee_edit, 1)
+        layout = QVBoxLayout(self)
+        layout.addLayout(panes, 1)
+        layout.addLayout(name_row)
+        layout.addWidget(self.buttons)
+
+    def _select(self, name: str | None) -> None:
+        rows = [self.list.item(i) for i in range(self.list.count())]
+        enabled = [item for item in rows if item.flags() & Qt.ItemFlag.ItemIsEnabled]
+        chosen = [item for item in enabled if item.data(Qt.ItemDataRole.UserRole) == name]
+        target = (chosen or enabled or [None])[0]
+        if target is not None:
+            self.list.setCurrentItem(target)
+        self._on_current_changed(target)
+
+    def selected_exercise(self) -> Exercise | None:
+        """The highlighted exercise (None when there is none or it failed to load)."""
+        item = self.list.currentItem()
+        return None if item is None else item.data(Qt.ItemDataRole.UserRole + 1)
+
+    def select_exercise(self, name: str) -> None:
+        """Highlight the exercise called ``name`` (for scripts and tests)."""
+        self._select(name)
+
+    def trainee(self) -> str:
+        """The trainee's name as typed (stripped)."""
+        return self.trainee_edit.text().strip()
+
+    def _accept_if_valid(self) -> None:
+        if self.selected_exercise() is not None:
+            self.accept()
+
+    def _on_current_changed(self, item, _previous=None) -> None:
+        exercise = self.selected_exercise()
+        ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
+        ok.setEnabled(exercise is not None)
+        if item is None:
+            self.details.setHtml("<p>No exercises are installed.</p>")
+        elif exercise is None:
+            self.details.setHtml(f"<p style='color:#b03020'>{html.escape(item.toolTip())}</p>")
+        else:
+            self.details.setHtml(exercise_html(exercise))
+
+
+def _item(name: str, exercise: Exercise | None, error: str) -> QListWidgetItem:
+    if exercise is None:
+        item = QListWidgetItem(f"{name} (cannot be loaded)")
+        item.setToolTip(error)
+        item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEnabled)
+    else:
+        item = QListWidgetItem(f"{exercise.level} — {exercise.title}")
+        item.setToolTip(name)
+    item.setData(Qt.ItemDataRole.UserRole, name)
+    item.setData(Qt.ItemDataRole.UserRole + 1, exercise)
+    return item
+
+
+def exercise_html(exercise: Exercise) -> str:
+    """The exercise as the trainee may read it: no true tool frame."""
+    tol = exercise.tolerances
+    limits = [f"TCP position within {tol.position_mm:g} mm"]
+    if tol.orientation_deg is not None:
+        limits.append(f"orientation within {tol.orientation_deg:g}°")
+    limits.append(f"at least {tol.min_touches} touches")
+    errors = exercise.error_model.describe() or ["no error model: exact robot and encoders"]
+    distance = "shown" if exercise.distance_shown else "hidden (only contact / no contact)"
+    facts = [
+        ("Level", exercise.level),
+        ("Robot", exercise.robot),
+        ("Tool", exercise.tool),
+        ("Procedure", exercise.procedure),
+        ("Tip-to-spike distance", distance),
+        ("To pass", "; ".join(limits)),
+    ]
+    rows = "".join(
+        f"<tr><td><b>{html.escape(k)}</b></td><td>{html.escape(v)}</td></tr>" for k, v in facts
+    )
+    error_items = "".join(f"<li>{html.escape(line)}</li>" for line in errors)
+    return (
+        f"<h3>{html.escape(exercise.title)}</h3>"
+        f"<p>{html.escape(exercise.instructions)}</p>"
+        f"<table cellspacing='4'>{rows}</table>"
+        f"<p><b>Errors in this cell</b></p><ul>{error_items}</ul>"
+    )

@@ -1,0 +1,114 @@
+"""The score of a submitted exercise: errors against the hidden truth, pass/fail, feedback.
+
+Shows a :class:`tcfgui.sim.scoring.Score` next to the exercise's tolerances: position error
+(mm), orientation error (deg), number of touches, the angle spread of the touch orientations,
+the residual RMS, PASSED / FAILED, and the concrete feedback sentences. After Submit the true
+TCP may be revealed, so the dialog also lists it next to the identified one.
+"""
+
+from __future__ import annotations
+
+import html
+
+from PySide6.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QFormLayout,
+    QLabel,
+    QVBoxLayout,
+    QWidget,
+)
+
+PASS_STYLE = "background:#2e8b3a; color:white; font-size:16pt; font-weight:bold; padding:6px"
+FAIL_STYLE = "background:#b03020; color:white; font-size:16pt; font-weight:bold; padding:6px"
+
+
+class ScoreDialog(QDialog):
+    """A modeless summary of one score.
+
+    Parameters
+    ----------
+    score : Score
+        What :func:`tcfgui.sim.scoring.score_poseset` returned.
+    exercise : Exercise
+        The exercise that was scored (title and tolerances).
+    identified_tcp_mm, true_tcp_mm : sequence of 3 floats or None
+        The identified and the true TCP (mm, flange frame); None leaves the row out.
+    """
+
+    def __init__(
+        self,
+        score,
+        exercise,
+        identified_tcp_mm=None,
+        true_tcp_mm=None,
+        parent: QWidget | None = None,
+    ) -> None:
+        super().__init__(parent)
+        self.setWindowTitle(f"Score — {exercise.title}")
+        layout = QVBoxLayout(self)
+        self.verdict_label = QLabel("PASSED" if score.passed else "FAILED")
+        self.verdict_label.setStyleSheet(PASS_STYLE if score.passed else FAIL_STYLE)
+        layout.addWidget(self.verdict_label)
+        form = QFormLayout()
+        self.rows: dict[str, QLabel] = {}
+        for key, title, text in _rows(score, exercise.tolerances):
+            label = QLabel(text)
+            self.rows[key] = label
+            form.addRow(title, label)
+        for key, title, tcp in (
+            ("identified_tcp", "Identified TCP (mm)", identified_tcp_mm),
+            ("true_tcp", "True TCP (mm)", true_tcp_mm),
+        ):
+            if tcp is not None:
+                self.rows[key] = QLabel(", ".join(f"{v:.3f}" for v in tcp))
+                form.addRow(title, self.rows[key])
+        layout.addLayout(form)
+        items = "".join(f"<li>{html.escape(line)}</li>" for line in score.feedback)
+        self.feedback_label = QLabel(f"<b>Feedback</b><ul style='margin:0'>{items}</ul>")
+        self.feedback_label.setWordWrap(True)
+        layout.addWidget(self.feedback_label)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
+        buttons.rejected.connect(self.reject)
+        buttons.accepted.connect(self.accept)
+        layout.addWidget(buttons)
+        self.setMinimumWidth(460)
+
+    def text(self) -> str:
+        """Everything the dialog shows, as plain lines (for tests and the log)."""
+        lines = [self.verdict_label.text()]
+        lines += [f"{key}: {label.text()}" for key, label in self.rows.items()]
+        return "\n".join(lines + [self.feedback_label.text()])
+
+
+def _rows(score, tolerances) -> list[tuple[str, str, str]]:
+    """``(key, title, text)`` for each figure, with the tolerance it is held against."""
+    rows = [
+        (
+            "position",
+            "Position error",
+            _figure(score.position_error_mm, "mm", tolerances.position_mm),
+        )
+    ]
+    if tolerances.orientation_deg is not None or score.orientation_error_deg is not None:
+        rows.append(
+            (
+                "orientation",
+                "Orientation error",
+                _figure(score.orientation_error_deg, "°", tolerances.orientation_deg),
+            )
+        )
+    rows += [
+        ("touches", "Touches", f"{score.touches} (at least {tolerances.min_touches})"),
+        ("spread", "Orientation spread", f"{score.spread_deg:.1f}°"),
+        ("residual", "Residual RMS", _figure(score.residual_rms_mm, "mm", None)),
+    ]
+    return rows
+
+
+def _figure(value, unit: str, tolerance) -> str:
+    space = "" if unit == "°" else " "
+    text = "not identified" if value is None else f"{value:.3f}{space}{unit}"
+    if tolerance is not None:
+        text += f" (tolerance {tolerance:g}{space}{unit})"
+    return text

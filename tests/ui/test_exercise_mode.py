@@ -1,0 +1,201 @@
+"""Exercise mode in the main window: start, hidden truth, contact, advice, save, submit."""
+
+import json
+
+import numpy as np
+import pytest
+
+from tcfgui.sim.exercise import builtin_exercise_names, load_exercise
+from tcfgui.ui.exercise_dialog import ExerciseDialog
+
+
+def _exercises():
+    return [load_exercise(name) for name in builtin_exercise_names()]
+
+
+def _first(predicate):
+    matches = [ex for ex in _exercises() if predicate(ex)]
+    if not matches:
+        pytest.skip("no shipped exercise of that kind")
+    return matches[0]
+
+
+@pytest.fixture
+def beginner():
+    return _first(lambda ex: ex.distance_shown)
+
+
+@pytest.fixture
+def advanced():
+    return _first(lambda ex: not ex.distance_shown)
+
+
+def _all_text(window):
+    """Every label's text in the window (status line, panels, banner)."""
+    from PySide6.QtWidgets import QLabel
+
+    return "\n".join(label.text() for label in window.findChildren(QLabel))
+
+
+def test_start_exercise_sets_cell_title_banner_and_meta(make_main_window, beginner):
+    window = make_main_window()
+    window.show()
+    assert not window.training_panel.isVisible() and not window.banner.isVisible()
+    window.start_exercise(beginner, "Ada Lovelace")
+    session = window.controller.session
+    assert window.exercise is beginner
+    assert session.robot.name == beginner.robot
+    np.testing.assert_allclose(session.cell.spike_tip_base, beginner.spike_tip_base, atol=1e-12)
+    np.testing.assert_allclose(session.cell.T_flange_tool, beginner.T_flange_tool_truth, atol=1e-12)
+    assert beginner.title in window.windowTitle()
+    assert window.banner.isVisible() and beginner.title in window.banner.text()
+    assert "Ada Lovelace" in window.banner.text()
+    assert window.training_panel.isVisible() and window.exercise_panel.isVisible()
+    assert beginner.instructions[:30] in window.exercise_panel.instructions_label.text()
+    assert session.meta == {"exercise": beginner.name, "trainee": "Ada Lovelace"}
+    assert window.actions["submit"].isEnabled()
+    menus = [action.text() for action in window.menuBar().actions()]
+    assert "&Training" in menus and "E&xercise" in menus
+
+
+def test_true_tool_frame_is_not_shown_before_submit(make_main_window, beginner):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    text = _all_text(window)
+    for value in beginner.T_flange_tool_truth[:3, 3]:
+        if abs(value) > 1.0:
+            assert f"{value:.3f}" not in text
+    assert window.scene.scene_state()["identified_triad"] is None
+
+
+def test_advanced_level_hides_the_distance(qtbot, make_main_window, scripted_trainee, advanced):
+    window = make_main_window()
+    window.start_exercise(advanced, "Ada")
+    panel = window.training_panel
+    assert panel.contact_text() == "no contact"
+    assert window.status_labels["spike"].text() == "Tip → spike: no contact"
+    trainee = scripted_trainee(window)
+    trainee.approach((0, 0), above_mm=0.0)
+    assert window.controller.session.tip_distance() < 0.05
+    assert panel.contact_text() == "● contact"
+    assert "mm" not in window.status_labels["spike"].text()
+    assert "2e8b3a" in panel.contact_label.styleSheet()
+
+
+def test_beginner_level_shows_the_distance_and_marks_contact(
+    qtbot, make_main_window, scripted_trainee, beginner
+):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    panel, session = window.training_panel, window.controller.session
+    assert panel.contact_text() == f"no contact: {session.tip_distance():.3f} mm"
+    assert "e4e4e4" in panel.contact_label.styleSheet()
+    scripted_trainee(window).approach((0, 0), above_mm=0.02)
+    assert panel.contact_text() == f"● contact ({session.tip_distance():.3f} mm)"
+    assert "2e8b3a" in panel.contact_label.styleSheet()
+    assert f"{session.tip_distance():.3f} mm" in window.status_labels["spike"].text()
+
+
+def test_jog_through_the_spike_is_refused_with_a_message(
+    qtbot, make_main_window, scripted_trainee, beginner
+):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    trainee = scripted_trainee(window)
+    trainee.approach((0, 0), above_mm=0.5)
+    session = window.controller.session
+    q_before = session.q.copy()
+    trainee.choose(window.jog_panel.cartesian_step, 10.0)
+    trainee.click(trainee.cartesian(2)[0])  # 10 mm down: through the spike
+    message = window.statusBar().currentMessage()
+    assert message, "a refused jog must say why"
+    assert "spike" in message.lower()
+    np.testing.assert_array_equal(session.q, q_before)
+
+
+def test_advice_follows_the_touches_and_teaching_box_after_solve(
+    qtbot, make_main_window, scripted_trainee, beginner
+):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    panel = window.training_panel
+    assert "0 touches so far" in panel.advice_text()
+    assert panel.teaching_text().startswith("Solve the captured poses")
+    trainee = scripted_trainee(window)
+    for tilt in ((0, 0), (30, 0), (0, 30)):
+        trainee.touch(tilt)
+    assert "3 touches so far" in panel.advice_text()
+    trainee.touch((-30, 0))
+    advice = panel.advice_text()
+    assert "Predicted TCP std from 4 touches" in advice and "Tilt next:" in advice
+    solution = window.controller.session.solution
+    assert solution is not None  # auto-solve
+    from tcfgui.sim.scoring import residual_vs_truth
+
+    assert panel.teaching_text() == "\n".join(residual_vs_truth(beginner, solution))
+
+
+def test_saving_in_exercise_mode_writes_exercise_and_trainee_but_no_truth(
+    qtbot, make_main_window, scripted_trainee, beginner, tmp_path
+):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    window.exercise_panel.trainee_edit.setText("Grace Hopper")
+    window.exercise_panel.trainee_edit.editingFinished.emit()
+    assert "Grace Hopper" in window.banner.text()
+    scripted_trainee(window).touch((0, 0))
+    path = tmp_path / "attempt.tcfposes.json"
+    window._save_to(path)
+    doc = json.loads(path.read_text())
+    assert doc["meta"]["exercise"] == beginner.name
+    assert doc["meta"]["trainee"] == "Grace Hopper"
+    text = path.read_text()
+    assert "truth" not in text and "T_flange_tool" not in text
+    assert "reference_point" not in text
+    window.controller.new_session()  # reopening resumes the exercise with its trainee
+    window.controller.trainee = ""
+    window.open_file(path, ask=False)
+    assert window.exercise.name == beginner.name
+    assert window.controller.trainee == "Grace Hopper"
+    assert len(window.controller.session.poses) == 1
+
+
+def test_submit_with_too_few_touches_fails_in_the_score_dialog(
+    qtbot, make_main_window, scripted_trainee, beginner
+):
+    window = make_main_window()
+    window.start_exercise(beginner, "Ada")
+    trainee = scripted_trainee(window)
+    trainee.touch((0, 0))
+    trainee.touch((5, 0))
+    trainee.click(window.training_panel.submit_button)
+    score = window.last_score
+    assert score is not None and not score.passed
+    assert window.score_dialog.verdict_label.text() == "FAILED"
+    assert "b03020" in window.score_dialog.verdict_label.styleSheet()
+    assert score.feedback and score.feedback[0] in window.score_dialog.feedback_label.text()
+    assert "FAILED" in window.training_panel.score_label.text()
+    window.start_exercise(beginner)  # a restart clears the score, keeps the trainee
+    assert window.last_score is None and window.controller.trainee == "Ada"
+
+
+def test_leave_exercise_hides_the_panel_and_untags_the_poses(make_main_window, beginner):
+    window = make_main_window()
+    window.show()
+    window.start_exercise(beginner, "Ada")
+    window.actions["leave_exercise"].trigger()
+    assert window.exercise is None and not window.training_panel.isVisible()
+    assert "exercise" not in window.controller.session.meta
+    assert not window.actions["submit"].isEnabled()
+
+
+def test_exercise_dialog_lists_levels_and_hides_the_truth(qtbot, beginner):
+    dialog = ExerciseDialog(trainee="Ada", current=beginner.name)
+    qtbot.addWidget(dialog)
+    assert dialog.selected_exercise().name == beginner.name
+    assert dialog.trainee() == "Ada"
+    texts = [dialog.list.item(i).text() for i in range(dialog.list.count())]
+    assert any(text.startswith("beginner — ") for text in texts)
+    details = dialog.details.toPlainText()
+    assert beginner.instructions[:30] in details
+    assert "T_flange_tool" not in details
