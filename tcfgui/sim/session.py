@@ -7,11 +7,17 @@ their roles, the solver method and the last solution or the reason there is none
 ``SessionController`` calls these methods and turns the changes into signals.
 
 Units: mm and radians. Joint jogs are clamped at the limits and say so; Cartesian jogs go through
-:func:`tcfgui.core.ik.jog_cartesian` and leave the joints untouched when it fails.
+:func:`tcfgui.core.ik.jog_cartesian` (with the controller's nominal robot) and leave the joints
+untouched when it fails. Any move whose end pose would push the tool into the spike
+(:meth:`~tcfgui.sim.cell.Cell.collision`) is refused: the robot stays and the message says why
+(backing out of the spike is always allowed).
+A capture records what the controller stores, ``error_model.record_joints`` of the touch joints
+(encoder noise drawn from the session's generator, seeded from the error model's seed).
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,12 +41,14 @@ class Session:
     Parameters
     ----------
     cell : Cell, optional
-        The simulated cell; :func:`~tcfgui.sim.cell.default_cell` when omitted.
+        The simulated cell (e.g. an exercise's); :func:`~tcfgui.sim.cell.default_cell` when
+        omitted. The robot starts at ``cell.home_q``.
     """
 
     def __init__(self, cell: Cell | None = None) -> None:
-        self.cell = cell if cell is not None else default_cell()
-        self.q = np.array(self.cell.home_q, dtype=float)
+        self._cell = cell if cell is not None else default_cell()
+        self.q = np.array(self._cell.home_q, dtype=float)
+        self.rng = np.random.default_rng([self._cell.error_model.seed, 1])
         self.T_flange_tool = np.eye(4)
         self.tool_name = "flange"
         self.jog_frame = "base"
@@ -55,19 +63,31 @@ class Session:
         self.robot_ref: str | dict = self.cell.robot.name
 
     @property
+    def cell(self) -> Cell:
+        """The simulated cell: robot, hidden tool, spike and error model."""
+        return self._cell
+
+    @property
     def robot(self):
-        """The robot being jogged (the cell's)."""
-        return self.cell.robot
+        """The robot being jogged: the controller's nominal model of the cell's robot."""
+        return self._cell.robot
 
     # -- jogging -------------------------------------------------------------------------
 
     def set_joints(self, q: ArrayLike) -> str:
-        """Move to joints ``q`` (6,) rad, clamped to the limits; return "" or what was clamped."""
+        """Move to joints ``q`` (6,) rad, clamped to the limits; return "" or what was clamped.
+
+        A move that would push the tool into the spike is refused (the robot stays) and the
+        collision message is returned.
+        """
         q = np.array(q, dtype=float)
         if q.shape != (6,) or not np.all(np.isfinite(q)):
             raise ValueError(f"joints: expected six finite angles (rad), got {q!r}")
         lo, hi = self.robot.q_min, self.robot.q_max
         clamped = np.clip(q, lo, hi)
+        collision = self._collision(clamped)
+        if collision is not None:
+            return collision
         self.q = clamped
         limited = [i for i in range(6) if clamped[i] != q[i]]
         return "; ".join(_limit_message(i, clamped[i]) for i in limited)
@@ -88,14 +108,30 @@ class Session:
         Axes of the base or of the active tool (``jog_frame``); rotations turn about the
         active TCP. The joints follow the step actually taken: all of it on success, part of
         it when IK shortened it (``scale`` < 1 near a singularity or a limit), none when it
-        failed; the result's ``reason`` says why.
+        failed or would push the tool into the spike; the result's ``reason`` says why.
         """
         result = jog_cartesian(
             self.robot, self.q, np.asarray(delta, dtype=float), self.jog_frame, self.T_flange_tool
         )
-        if result.success or result.scale > 0.0:
-            self.q = np.array(result.q, dtype=float)
+        if not (result.success or result.scale > 0.0):
+            return result
+        collision = self._collision(result.q)
+        if collision is not None:
+            return replace(result, q=self.q.copy(), success=False, reason=collision, scale=0.0)
+        self.q = np.array(result.q, dtype=float)
         return result
+
+    def _collision(self, q_new: NDArray[np.float64]) -> str | None:
+        """The collision message for a move to ``q_new``, or None when it may go ahead.
+
+        A move that pushes no deeper than the robot already is (backing out of the spike)
+        is allowed.
+        """
+        message = self._cell.collision(q_new)
+        if message is None:
+            return None
+        deeper = self._cell.spike_penetration(q_new)[0] > self._cell.spike_penetration(self.q)[0]
+        return message if deeper else None
 
     def set_jog_frame(self, frame: str) -> None:
         """Jog in ``"base"`` or ``"tool"`` axes."""
@@ -123,20 +159,22 @@ class Session:
 
     def tip_distance(self) -> float:
         """Distance (mm) from the true tool tip to the spike tip."""
-        return float(self.cell.tip_distance(self.q))
+        return float(self._cell.tip_distance(self.q))
 
     # -- capture and pose edits ----------------------------------------------------------
 
     def capture(self, role: str = "tcp", label: str | None = None) -> Pose:
         """Record the current joints as a new pose (appended) and return it.
 
-        With the cell's ``snap_touches`` and the tip in contact, the robot first settles exactly
-        onto the spike (see :mod:`tcfgui.sim.cell`) and those joints are recorded.
+        Without jog error and with the tip in contact, the robot first settles exactly onto the
+        spike (see :mod:`tcfgui.sim.cell`); the pose records what the controller stores for
+        those joints (with the error model's encoder noise, if any).
         """
         _check_role(role)
-        self.q = self.cell.touch_joints(self.q)
+        self.q = self._cell.touch_joints(self.q)
+        joints = self._cell.error_model.record_joints(self.q, self.rng)
         pose = Pose(
-            label=label or self.next_label(), role=role, joints=self.q.copy(), flange=None, extra={}
+            label=label or self.next_label(), role=role, joints=joints, flange=None, extra={}
         )
         self.insert_pose(len(self.poses), pose)
         return pose
@@ -190,6 +228,9 @@ class Session:
         result = solve_ik(self.robot, pose.flange, self.q)
         if not result.success:
             return f"pose {pose.label}: cannot reach its flange pose ({result.reason})"
+        collision = self._collision(result.q)
+        if collision is not None:
+            return collision
         self.q = np.array(result.q, dtype=float)
         return ""
 
