@@ -35,7 +35,6 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from tcfgui.core.diagnostics import MIN_TOUCHES
 from tcfgui.sim.advice import next_tilt_advice, predicted_tcp_std_mm
 from tcfgui.sim.scoring import residual_vs_truth
 from tcfgui.ui.session_controller import SessionController
@@ -103,8 +102,8 @@ class TrainingPanel(QWidget):
         self._controller = controller
         layout = QHBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
-        layout.addWidget(self._build_live_box(), 1)
-        layout.addWidget(self._build_teaching_box(), 1)
+        layout.addWidget(self._build_live_box(), 2)
+        layout.addWidget(self._build_teaching_box(), 3)
         controller.joints_changed.connect(self._on_controller_joints_changed)
         controller.poses_changed.connect(self._on_controller_poses_changed)
         controller.solution_changed.connect(self._on_controller_solution_changed)
@@ -186,25 +185,15 @@ class TrainingPanel(QWidget):
     def _on_controller_poses_changed(self) -> None:
         T_touches = self._touch_flange_poses()
         std = predicted_tcp_std_mm(T_touches)
-        n = len(T_touches)
-        if std is None and n < MIN_TOUCHES:
-            head = (
-                f"{n} touch{'es' if n != 1 else ''} so far: capture at least {MIN_TOUCHES}, "
-                "tilted about two different axes, for a TCP estimate."
-            )
-        elif std is None:
-            head = (
-                f"{n} touches, but the TCP is not determined yet: they share one orientation "
-                "or all turn about one axis."
-            )
-        else:
+        lines = []
+        if std is not None:
             parts = ", ".join(f"{axis} {value:.3f}" for axis, value in zip("xyz", std, strict=True))
-            head = (
-                f"Predicted TCP std from {n} touches: <b>{parts} mm</b> "
+            lines.append(
+                f"Predicted TCP std from {len(T_touches)} touches: <b>{parts} mm</b> "
                 f"(total {float(np.linalg.norm(std)):.3f} mm)."
             )
-        tilt = html.escape(next_tilt_advice(T_touches))
-        self.advice_label.setText(f"{head}<br>Tilt next: {tilt}")
+        lines.append(html.escape(next_tilt_advice(T_touches)))
+        self.advice_label.setText("<br>".join(lines))
 
     def _touch_flange_poses(self) -> np.ndarray:
         session = self._controller.session

@@ -119,15 +119,18 @@ def test_advice_follows_the_touches_and_teaching_box_after_solve(
     window = make_main_window()
     window.start_exercise(beginner, "Ada")
     panel = window.training_panel
-    assert "0 touches so far" in panel.advice_text()
+    from tcfgui.sim.advice import next_tilt_advice
+
+    assert panel.advice_text() == next_tilt_advice(np.zeros((0, 4, 4)))
     assert panel.teaching_text().startswith("Solve the captured poses")
     trainee = scripted_trainee(window)
     for tilt in ((0, 0), (30, 0), (0, 30)):
         trainee.touch(tilt)
-    assert "3 touches so far" in panel.advice_text()
+    assert "Predicted TCP std" not in panel.advice_text()
+    assert "3 of at least 4 touches" in panel.advice_text()
     trainee.touch((-30, 0))
     advice = panel.advice_text()
-    assert "Predicted TCP std from 4 touches" in advice and "Tilt next:" in advice
+    assert "Predicted TCP std from 4 touches" in advice and "Next: tilt" in advice
     solution = window.controller.session.solution
     assert solution is not None  # auto-solve
     from tcfgui.sim.scoring import residual_vs_truth
