@@ -36,9 +36,14 @@ from tcfgui.core.dh import Robot
 from tcfgui.core.errors import InputError
 from tcfgui.core.ik import IKResult, solve_ik
 from tcfgui.core.robot_io import load_robot
-from tcfgui.core.transforms import transform_from_rotation_translation
+from tcfgui.core.transforms import invert_transform, transform_from_rotation_translation
 from tcfgui.sim.error_models import ErrorModel
-from tcfgui.sim.scene import ToolGeometry, tool_sample_points, transform_points
+from tcfgui.sim.scene import (
+    ToolGeometry,
+    solid_depth_mm,
+    tool_sample_points,
+    transform_points,
+)
 from tcfgui.sim.tools import Tool
 
 #: Distance (mm) below which the tip counts as touching the spike.
@@ -146,10 +151,16 @@ class Cell:
 
     def spike_penetration(self, q: ArrayLike) -> tuple[float, bool]:
         """How deep (mm) the tool at joints ``q`` (6,) would be in the spike, and whether the
-        deepest point is the tool tip."""
+        deepest point is the tool tip.
+
+        The larger of the deepest sampled tool point below the spike's surface and the depth of
+        the spike's point inside a solid part of the tool (a sharp point poking a flat face).
+        """
         T_base_flange = self.real_robot.fk(np.asarray(q, dtype=float))
         depths = self.spike_depth_mm(transform_points(T_base_flange, self._tool_points))
-        deepest = float(depths.max())
+        spike_point = transform_points(invert_transform(T_base_flange), self.spike_tip_base)
+        body_depth = float(solid_depth_mm(self.tool.geometry, spike_point))
+        deepest = max(float(depths.max()), body_depth)
         tip_depth = float(self.spike_depth_mm(self.tip_base(q)))
         return deepest, tip_depth >= deepest
 

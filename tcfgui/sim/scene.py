@@ -367,6 +367,38 @@ def tool_sample_points(geometry: ToolGeometry, spacing_mm: float = 2.0) -> Float
     return np.concatenate(samples)
 
 
+def _box_depth(part: BoxPart, points: FloatArray) -> FloatArray:
+    local = (points - part.center_flange) @ part.R_flange_box
+    return np.min(0.5 * part.size_mm - np.abs(local), axis=-1)
+
+
+def _cylinder_depth(points_flange: FloatArray, radius: float, points: FloatArray) -> FloatArray:
+    depth = np.full(points.shape[:-1], -np.inf)
+    for p0, p1 in zip(points_flange[:-1], points_flange[1:], strict=True):
+        axis = p1 - p0
+        length = float(np.linalg.norm(axis))
+        along = (points - p0) @ (axis / length)
+        radial = np.linalg.norm(points - p0 - along[..., None] * (axis / length), axis=-1)
+        depth = np.maximum(depth, np.minimum(radius - radial, np.minimum(along, length - along)))
+    return depth
+
+
+def solid_depth_mm(geometry: ToolGeometry, points_flange: ArrayLike) -> FloatArray:
+    """How deep (mm) points (..., 3) of the flange frame lie inside the tool's solid parts.
+
+    The distance to the nearest face of the box or cylinder holding the point (cylinders of the
+    tip polyline included, its pointed cone not); 0 for points outside every part.
+    """
+    points = np.asarray(points_flange, dtype=float)
+    depths = [_cylinder_depth(geometry.points_flange, geometry.radius_mm, points)]
+    for part in geometry.parts:
+        if isinstance(part, BoxPart):
+            depths.append(_box_depth(part, points))
+        else:
+            depths.append(_cylinder_depth(part.points_flange, part.radius_mm, points))
+    return np.maximum(np.max(depths, axis=0), 0.0)
+
+
 def triad_mesh(length: float = 1.0, radius: float = 0.03, sides: int = 12):
     """Three closed arrows along the x, y and z axes from the origin (a triad with thickness).
 

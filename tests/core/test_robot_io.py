@@ -228,3 +228,46 @@ def test_invalid_file_names_the_file(tmp_path):
     path.write_text(json.dumps(doc), encoding="utf-8")
     with pytest.raises(RobotFileError, match=r"broken\.json: joint 3: a: missing"):
         load_robot(str(path))
+
+
+# -- the optional home pose ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_ROBOTS))
+def test_every_builtin_robot_has_a_ready_home_pose(name):
+    from tcfgui.core.ik import singularity_measure
+
+    robot = load_robot(name)
+    assert robot.home_q is not None and robot.within_limits(robot.home_q)
+    assert abs(math.degrees(robot.home_q[4])) >= 30.0  # wrist away from its singularity
+    assert singularity_measure(robot, robot.home_q) > 0.1
+    assert robot.fk(robot.home_q)[2, 2] < -0.9  # the flange (and a straight tool) points down
+
+
+def test_home_is_read_in_the_file_angle_unit_and_written_back_in_degrees():
+    doc = _valid_doc()
+    doc["home"] = [0, 30, -60, 0, 45, 0]
+    robot = robot_from_dict(doc, "arm.json")
+    assert_allclose(robot.home_q, np.radians(doc["home"]), atol=1e-15)
+    assert robot_to_dict(robot)["home"] == doc["home"]
+    doc["angle_unit"] = "rad"
+    doc["home"] = [0.0, 0.5, -1.0, 0.0, 0.8, 0.0]
+    assert_allclose(robot_from_dict(doc, "arm.json").home_q, doc["home"], atol=0)
+    assert robot_from_dict(_valid_doc(), "arm.json").home_q is None
+    assert "home" not in robot_to_dict(robot_from_dict(_valid_doc(), "arm.json"))
+
+
+@pytest.mark.parametrize(
+    ("home", "match"),
+    [
+        ([0, 0, 0], "home: expected a list of 6 joint values"),
+        ("zero", "home: expected a list of 6 joint values"),
+        ([0, 0, 0, 0, "x", 0], "home: joint 5: expected a number"),
+        ([0, 0, 0, 0, 130, 0], r"home: joint 5: 130 is outside the joint limits \[-120°, 120°\]"),
+    ],
+)
+def test_invalid_home_names_the_file_and_joint(home, match):
+    doc = _valid_doc()
+    doc["home"] = home
+    with pytest.raises(RobotFileError, match=f"^arm.json: {match}"):
+        robot_from_dict(doc, "arm.json")

@@ -102,3 +102,91 @@ def test_with_robot_keeps_tool_and_spike():
     assert other.robot.name == "puma560"
     assert_allclose(other.T_flange_tool, cell.T_flange_tool, atol=0)
     assert other.robot.within_limits(other.home_q)
+
+
+# -- cells from tools and error models, spike collision -----------------------------------
+
+
+def _touching_cell(name, error_model=None):
+    """A cell with ``name``'s tool whose spike sits exactly under the tip at the robot's home."""
+    from tcfgui.core.robot_io import load_robot
+    from tcfgui.sim.cell import make_cell
+    from tcfgui.sim.tools import load_tool
+
+    robot = load_robot("staubli-rx90")
+    tool = load_tool(name)
+    error_model = error_model or ErrorModel()
+    probe = make_cell(robot, tool, [0.0, 0.0, 0.0], error_model=error_model)
+    return make_cell(robot, tool, probe.tip_base(robot.home_q), error_model=error_model)
+
+
+def test_make_cell_starts_at_the_robot_home_and_exposes_the_tool():
+    cell = _touching_cell("long-spindle")
+    assert_allclose(cell.home_q, cell.robot.home_q, atol=0)
+    assert cell.real_robot is cell.robot
+    assert_allclose(cell.T_flange_tool, cell.tool.T_flange_tool, atol=0)
+    assert cell.tool_geometry is cell.tool.geometry
+    assert cell.distance_shown and cell.contact_threshold_mm == 0.05
+    assert cell.tip_distance(cell.home_q) < 1e-9 and cell.collision(cell.home_q) is None
+
+
+def test_make_cell_rejects_a_home_outside_the_limits():
+    from tcfgui.core.errors import InputError
+    from tcfgui.sim.cell import make_cell
+
+    cell = default_cell()
+    with pytest.raises(InputError, match="home_q must be 6 joint values within the limits"):
+        make_cell(cell.robot, cell.tool, cell.spike_tip_base, home_q=np.full(6, 4.0))
+
+
+def test_spike_depth_is_vertical_depth_below_the_cone():
+    cell = default_cell()
+    tip = cell.spike_tip_base
+    slope = cell.spike_height_mm / cell.spike_radius_mm
+    points = tip + np.array([[0, 0, 0.5], [0, 0, -0.3], [2.0, 0, -30.0], [0, 20.0, -30.0]])
+    assert_allclose(cell.spike_depth_mm(points), [0.0, 0.3, 30.0 - 2.0 * slope, 0.0], atol=1e-12)
+    below_base = tip + [0.0, 0.0, -cell.spike_height_mm - 1.0]
+    assert cell.spike_depth_mm(below_base) == 0.0
+
+
+@pytest.mark.parametrize("name", ["straight-pointer", "bent-torch", "offset-probe"])
+def test_collision_when_the_tip_goes_into_the_spike(name):
+    cell = _touching_cell(name)
+    q = cell.home_q
+    for depth, collides in ((0.04, False), (0.2, True), (5.0, True)):
+        deeper = replace(cell, spike_tip_base=cell.spike_tip_base + [0.0, 0.0, depth])
+        assert deeper.in_contact(q) == (depth <= 0.05)
+        message = deeper.collision(q)
+        assert (message is not None) == collides
+        if collides:
+            assert f"{depth:.2f} mm into the spike" in message and "tip" in message
+
+
+def test_collision_of_the_tool_body_is_named():
+    cell = _touching_cell("gripper-finger")
+    q = cell.home_q
+    # the spike under the housing's corner (not the finger's tip), 10 mm into it
+    T = cell.real_robot.fk(q)
+    corner = (T @ np.array([-38.0, -28.0, 58.0, 1.0]))[:3]
+    beside = replace(cell, spike_tip_base=corner + [0.0, 0.0, 10.0])
+    message = beside.collision(q)
+    assert message is not None and "body" in message
+
+
+def test_dh_error_cell_uses_the_real_robot_for_the_tip_and_snap():
+    model = ErrorModel(dh_error_mm=0.5, dh_error_deg=0.1, seed=4)
+    cell = _touching_cell("straight-pointer", model)
+    q = cell.home_q
+    assert cell.real_robot is not cell.robot
+    nominal_tip = (cell.robot.fk(q) @ cell.T_flange_tool)[:3, 3]
+    assert np.linalg.norm(nominal_tip - cell.tip_base(q)) > 0.1
+    near = replace(cell, spike_tip_base=cell.tip_base(q) + [0.02, 0.0, 0.02])
+    assert near.tip_distance(near.touch_joints(q)) < 1e-9
+
+
+def test_jog_error_keeps_the_touch_where_the_jog_left_it():
+    cell = _touching_cell("straight-pointer", ErrorModel(jog_error=True))
+    q = cell.home_q
+    near = replace(cell, spike_tip_base=cell.tip_base(q) + [0.02, 0.0, 0.02])
+    assert not near.snap_touches
+    assert_allclose(near.touch_joints(q), q, atol=0)

@@ -213,3 +213,86 @@ def test_open_adopts_the_truth_and_reference_point_of_a_generated_pose_set():
     assert_allclose(session.cell.spike_tip_base, session.meta["reference_point_mm"], atol=0)
     tips = session.cell.tip_base(np.stack([p.joints for p in session.poses if p.role == "tcp"]))
     assert_allclose(tips, np.tile(session.cell.spike_tip_base, (len(tips), 1)), atol=1e-6)
+
+
+# -- exercise cells: pass-through stop, noisy capture, home ------------------------------
+
+
+def _cell_above_spike(height_mm, error_model=None):
+    """Default robot and straight pointer, tool down, the tip ``height_mm`` above the spike."""
+    from tcfgui.sim.cell import make_cell
+    from tcfgui.sim.error_models import ErrorModel
+    from tcfgui.sim.tools import load_tool
+
+    base = Session().cell
+    probe = make_cell(base.robot, load_tool("straight-pointer"), base.spike_tip_base)
+    T = transform_from_rotation_translation(R_DOWN, base.spike_tip_base + [0, 0, height_mm])
+    result = probe.solve_tool_pose(T, base.home_q)
+    assert result.success, result.reason
+    return make_cell(
+        base.robot, probe.tool, base.spike_tip_base, result.q, error_model or ErrorModel()
+    )
+
+
+def test_session_starts_at_the_cell_home_and_exposes_the_cell():
+    cell = _cell_above_spike(5.0)
+    session = Session(cell)
+    assert session.cell is cell
+    assert_allclose(session.q, cell.home_q, atol=0)
+    assert session.tip_distance() == pytest.approx(5.0, abs=1e-6)
+    with pytest.raises(AttributeError):
+        session.cell = cell
+
+
+def test_jogging_down_through_the_spike_stops_at_contact_with_the_message():
+    session = Session(_cell_above_spike(0.5))
+    messages = []
+    for _ in range(100):
+        result = session.jog_cartesian([0.0, 0.0, -0.02, 0.0, 0.0, 0.0])
+        if not result.success:
+            messages.append(result.reason)
+            break
+    assert messages and "into the spike" in messages[0]
+    assert session.cell.in_contact(session.q)
+    q_stopped = session.q.copy()
+    big = session.jog_cartesian([0.0, 0.0, -5.0, 0.0, 0.0, 0.0])
+    assert not big.success and big.scale == 0.0 and "5." in big.reason
+    assert_allclose(session.q, q_stopped, atol=0)
+    assert session.jog_cartesian([0.0, 0.0, 2.0, 0.0, 0.0, 0.0]).success  # back out
+
+
+def test_joint_moves_and_go_to_pose_into_the_spike_are_refused():
+    from tcfgui.core.poseset import Pose
+
+    session = Session(_cell_above_spike(0.3))
+    q0 = session.q.copy()
+    T = transform_from_rotation_translation(R_DOWN, session.cell.spike_tip_base - [0, 0, 3.0])
+    deep = session.cell.solve_tool_pose(T, q0)
+    assert deep.success, deep.reason
+    assert "3.00 mm into the spike" in session.set_joints(deep.q)
+    assert_allclose(session.q, q0, atol=0)
+    session.insert_pose(0, Pose("D", "tcp", np.array(deep.q), None, {}))
+    assert "into the spike" in session.go_to_pose(0)
+    assert_allclose(session.q, q0, atol=0)
+    inside = Session(_cell_above_spike(-3.0))  # starts inside: backing out is allowed
+    assert inside.jog_cartesian([0, 0, 1.0, 0, 0, 0]).success
+    assert "into the spike" in inside.set_joints(inside.cell.home_q)
+
+
+def test_capture_with_encoder_noise_records_noisy_joints_reproducibly():
+    from tcfgui.sim.error_models import ErrorModel
+
+    model = ErrorModel(encoder_noise_deg=0.05, seed=5)
+    captures = []
+    for _ in range(2):
+        session = Session(_cell_above_spike(0.02, model))
+        q_touch = session.cell.touch_joints(session.q)
+        poses = [session.capture("tcp") for _ in range(30)]
+        joints = np.stack([pose.joints for pose in poses])
+        assert_allclose(session.q, q_touch, atol=1e-12)  # the robot stays on the spike
+        captures.append(joints)
+    assert_allclose(captures[0], captures[1], atol=0)
+    error_deg = np.degrees(captures[0] - q_touch)
+    assert 0.03 < np.std(error_deg) < 0.07
+    exact = Session(_cell_above_spike(0.02))
+    assert_allclose(exact.capture("tcp").joints, exact.q, atol=0)
