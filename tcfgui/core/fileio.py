@@ -97,17 +97,36 @@ def atomic_write_json(path: str | os.PathLike, document: Any) -> None:
 def check_finite_number(value: Any, where: str, error: type[InputError] = InputError) -> float:
     """Return ``value`` as a float, or raise ``error`` naming ``where``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise error(f"{where}: expected a number, got {_describe(value)}")
-    number = float(value)
+        raise error(f"{where}: expected a number, got {describe_value(value)}")
+    try:
+        number = float(value)
+    except OverflowError as err:  # an integer beyond float range, e.g. 1 and 400 zeros
+        raise error(f"{where}: expected a finite number, got {describe_value(value)}") from err
     if not math.isfinite(number):
         raise error(f"{where}: expected a finite number, got {value!r}")
     return number
 
 
-def _describe(value: Any) -> str:
+def describe_value(value: Any, text_prefix: str = "the text ") -> str:
+    """A short description of a parsed JSON value for an error message (at most ~45 characters).
+
+    Texts are quoted (after ``text_prefix``) and cut, numbers shown unless they have more than
+    20 digits, lists and objects named with their size, so a megabyte-long value never floods
+    a message.
+    """
     if isinstance(value, str):
         shown = value if len(value) <= 30 else value[:27] + "..."
-        return f"the text {shown!r}"
+        return f"{text_prefix}{shown!r}"
     if value is None:
         return "null"
-    return {dict: "an object", list: "a list", bool: "a boolean"}.get(type(value), repr(value))
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, int) and abs(value) >= 10**20:
+        return f"an integer of {len(str(abs(value)))} digits"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, list):
+        return f"a list of {len(value)} values"
+    if isinstance(value, dict):
+        return f"an object with {len(value)} fields"
+    return type(value).__name__

@@ -25,7 +25,12 @@ from numpy.typing import NDArray
 
 from tcfgui.core.dh import Robot
 from tcfgui.core.errors import PoseSetFormatError
-from tcfgui.core.fileio import atomic_write_json, check_finite_number, read_json_file
+from tcfgui.core.fileio import (
+    atomic_write_json,
+    check_finite_number,
+    describe_value,
+    read_json_file,
+)
 from tcfgui.core.robot_io import builtin_robot_names, load_robot, robot_from_dict, robot_to_dict
 from tcfgui.core.transforms import nearest_rotation, orthonormality_error
 
@@ -148,6 +153,11 @@ def save_poseset(poseset: PoseSet, path: str | os.PathLike) -> None:
     atomic_write_json(path, poseset_to_dict(poseset))
 
 
+def _shown(value: Any) -> str:
+    """A found value as a message shows it: texts quoted, long values summarised."""
+    return describe_value(value, text_prefix="")
+
+
 def _fail(where: str, message: str) -> PoseSetFormatError:
     return PoseSetFormatError(f"{where}: {message}")
 
@@ -159,7 +169,9 @@ def _choice(doc: dict, key: str, choices, where: str, needed: bool) -> str | Non
         return None
     value = doc[key]
     if value not in choices:
-        raise _fail(where, f"field {key!r}: expected one of {', '.join(choices)}, got {value!r}")
+        raise _fail(
+            where, f"field {key!r}: expected one of {', '.join(choices)}, got {_shown(value)}"
+        )
     return value
 
 
@@ -167,17 +179,17 @@ def _check_header(doc: Any, where: str) -> None:
     if not isinstance(doc, dict):
         raise _fail(where, "expected a JSON object with 'format': 'tcfgui-poseset'")
     if doc.get("format") != FORMAT:
-        got = f"got {doc['format']!r}" if "format" in doc else "the field is missing"
+        got = f"got {_shown(doc['format'])}" if "format" in doc else "the field is missing"
         raise _fail(where, f"field 'format': expected {FORMAT!r} (a tcfgui pose set), {got}")
     version = doc.get("version")
     if isinstance(version, int) and not isinstance(version, bool) and version > VERSION:
         raise _fail(
             where,
-            f"field 'version': the file is version {version}, this tcfgui reads version "
+            f"field 'version': the file is version {_shown(version)}, this tcfgui reads version "
             f"{VERSION}; update tcfgui",
         )
     if version != VERSION or isinstance(version, bool):
-        raise _fail(where, f"field 'version': expected {VERSION}, got {version!r}")
+        raise _fail(where, f"field 'version': expected {VERSION}, got {_shown(version)}")
 
 
 def _resolve_robot(ref: Any, where: str) -> Robot | None:
@@ -235,14 +247,19 @@ def _parse_flange(value: Any, where: str, unit: str) -> NDArray[np.float64]:
     )
     if np.max(np.abs(M[3] - [0.0, 0.0, 0.0, 1.0])) > 1e-9:
         raise _fail(where, f"field 'flange': last row must be [0, 0, 0, 1], got {M[3].tolist()}")
-    error = float(orthonormality_error(M[:3, :3]))
-    if error > MAX_ORTHONORMALITY_ERROR or np.linalg.det(M[:3, :3]) <= 0:
+    with np.errstate(over="ignore", invalid="ignore"):  # entries near 1e308: not a rotation
+        error = float(orthonormality_error(M[:3, :3]))
+        det = float(np.linalg.det(M[:3, :3]))
+    if not (error <= MAX_ORTHONORMALITY_ERROR and det > 0):
         raise _fail(
             where,
             f"field 'flange': the rotation part is not a rotation (orthonormality error "
-            f"{error:.2g}, determinant {np.linalg.det(M[:3, :3]):.3g}); expected a rigid "
+            f"{error:.2g}, determinant {det:.3g}); expected a rigid "
             f"transform, orthonormal to {MAX_ORTHONORMALITY_ERROR:g}",
         )
+    limit = np.finfo(float).max / LENGTH_UNITS[unit]
+    if np.any(np.abs(M[:3, 3]) > limit):
+        raise _fail(where, f"field 'flange': translation beyond {limit:.3g} {unit}")
     T = np.eye(4)
     T[:3, :3] = nearest_rotation(M[:3, :3])
     T[:3, 3] = M[:3, 3] * LENGTH_UNITS[unit]
@@ -255,7 +272,7 @@ def _parse_pose(doc: Any, index: int, file: str, robot: Robot | None, units: dic
         raise _fail(where, "expected an object with 'role' and 'joints' or 'flange'")
     label = doc.get("label", f"P{index}")
     if not isinstance(label, str) or not label.strip():
-        raise _fail(where, f"field 'label': expected a non-empty text, got {label!r}")
+        raise _fail(where, f"field 'label': expected a non-empty text, got {_shown(label)}")
     where = f"{file}: pose {index} ({label})"
     role = _choice(doc, "role", ROLES, where, needed=False) or "tcp"
     if ("joints" in doc) == ("flange" in doc):
