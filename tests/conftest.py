@@ -9,10 +9,13 @@ instead of skipping them, so CI cannot pass by skipping.
 from __future__ import annotations
 
 import os
+import tempfile
 
 import pytest
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+# Crash-recovery journals of the app started by tests never land in the user's state folder.
+os.environ.setdefault("TCFGUI_STATE_DIR", tempfile.mkdtemp(prefix="tcfgui-test-state-"))
 
 
 def pytest_configure(config):

@@ -1,6 +1,7 @@
 """Start the pendant: the QApplication, the main window, and ``--screenshot``.
 
-``run_gui(file, screenshot=png)`` opens FILE (solved) and either runs the event loop or, with a
+``run_gui(file, screenshot=png)`` opens FILE (solved) and either runs the event loop (offering to
+recover a crashed session first, and journaling this one: :mod:`tcfgui.ui.autosave`) or, with a
 screenshot path, shows the window, lets it paint, writes the whole window (the 3D view
 included) to the PNG and returns. A FILE that fails to load: one line on stderr, exit code 2.
 """
@@ -16,6 +17,7 @@ from PySide6.QtGui import QImage, QPainter
 from PySide6.QtWidgets import QApplication
 
 from tcfgui.core.errors import InputError
+from tcfgui.ui.autosave import Autosave, offer_recovery
 from tcfgui.ui.main_window import MainWindow
 from tcfgui.ui.session_controller import SessionController
 
@@ -49,7 +51,7 @@ def run_gui(file: str | None = None, screenshot: str | None = None) -> int:
     if screenshot is None:
         if file is not None:
             window.remember_file(file)
-        return app.exec()
+        return _run_interactive(app, window)
     settle(app)
     image = grab_window(window)
     window.close()
@@ -57,6 +59,15 @@ def run_gui(file: str | None = None, screenshot: str | None = None) -> int:
         print(f"error: {screenshot}: cannot write the PNG", file=sys.stderr)
         return EXIT_INPUT
     return EXIT_OK
+
+
+def _run_interactive(app: QApplication, window: MainWindow) -> int:
+    """The event loop, with the session journaled throughout and recovery offered first."""
+    offer_recovery(window, window.controller)
+    autosave = Autosave(window.controller)
+    code = app.exec()
+    autosave.discard()
+    return code
 
 
 def settle(app: QApplication, seconds: float = SETTLE_S) -> None:

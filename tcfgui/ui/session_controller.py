@@ -26,9 +26,10 @@ import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from tcfgui.core.errors import TcfguiError
-from tcfgui.core.poseset import Pose, load_poseset
+from tcfgui.core.poseset import Pose, PoseSet, load_poseset
 from tcfgui.sim.cell import Cell
 from tcfgui.sim.exercise import Exercise, cell_from_exercise, load_exercise
+from tcfgui.sim.journal import JournalEntry
 from tcfgui.sim.scoring import Score, score_poseset
 from tcfgui.sim.session import Session
 
@@ -189,7 +190,21 @@ class SessionController(QObject):
         exercise) resumes that exercise, with the trainee label it carries; any other file
         leaves exercise mode.
         """
-        poseset = load_poseset(path)
+        self._replace(*self._session_from_poseset(load_poseset(path), path))
+
+    def recover(self, entry: JournalEntry) -> None:
+        """Restore a session recorded by the crash journal (poses, joints, tool, exercise)."""
+        session, changed = self._session_from_poseset(entry.poseset, entry.file)
+        session.set_joints(entry.joints)
+        session.T_flange_tool = np.array(entry.T_flange_tool, dtype=float)
+        session.tool_name, session.jog_frame = entry.tool_name, entry.jog_frame
+        session.set_method(entry.method)
+        session.dirty = entry.dirty
+        self._replace(session, changed)
+        self.status_reported.emit(f"Recovered {entry.describe()}")
+
+    def _session_from_poseset(self, poseset: PoseSet, path) -> tuple[Session, bool]:
+        """A clean session holding ``poseset``, resuming its exercise; and whether it changed."""
         exercise = self._exercise_named(poseset.meta.get("exercise"))
         cell = cell_from_exercise(exercise) if exercise is not None else self._session.cell
         session = Session.from_poseset(poseset, cell, path)
@@ -200,7 +215,7 @@ class SessionController(QObject):
         changed = self._assign_exercise(exercise)
         self._tag(session)
         session.dirty = False
-        self._replace(session, changed)
+        return session, changed
 
     def _exercise_named(self, name) -> Exercise | None:
         if not isinstance(name, str) or not name:
