@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import html
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QCoreApplication, Qt
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
@@ -62,7 +62,7 @@ class ExerciseDialog(QDialog):
         self, trainee: str = "", current: str | None = None, parent: QWidget | None = None
     ) -> None:
         super().__init__(parent)
-        self.setWindowTitle("Start exercise")
+        self.setWindowTitle(self.tr("Start exercise"))
         self.list = QListWidget()
         self.details = QTextBrowser()
         self.details.setOpenLinks(False)
@@ -71,11 +71,11 @@ class ExerciseDialog(QDialog):
         self.list.currentItemChanged.connect(self._on_current_changed)
         self.list.itemDoubleClicked.connect(lambda _item: self._accept_if_valid())
         self.trainee_edit = QLineEdit(trainee)
-        self.trainee_edit.setPlaceholderText("your name (written into the saved pose set)")
+        self.trainee_edit.setPlaceholderText(self.tr("your name (written into the saved pose set)"))
         self.buttons = QDialogButtonBox(
             QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
         )
-        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText("Start")
+        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText(self.tr("Start"))
         self.buttons.accepted.connect(self._accept_if_valid)
         self.buttons.rejected.connect(self.reject)
         self._build_layout()
@@ -87,7 +87,7 @@ class ExerciseDialog(QDialog):
         panes.addWidget(self.list, 2)
         panes.addWidget(self.details, 3)
         name_row = QHBoxLayout()
-        name_row.addWidget(QLabel("Trainee"))
+        name_row.addWidget(QLabel(self.tr("Trainee")))
         name_row.addWidget(self.trainee_edit, 1)
         layout = QVBoxLayout(self)
         layout.addLayout(panes, 1)
@@ -125,7 +125,8 @@ class ExerciseDialog(QDialog):
         ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
         ok.setEnabled(exercise is not None)
         if item is None:
-            self.details.setHtml("<p>No exercises are installed.</p>")
+            none = html.escape(self.tr("No exercises are installed."))
+            self.details.setHtml(f"<p>{none}</p>")
         elif exercise is None:
             self.details.setHtml(f"<p style='color:#b03020'>{html.escape(item.toolTip())}</p>")
         else:
@@ -134,7 +135,9 @@ class ExerciseDialog(QDialog):
 
 def _item(name: str, exercise: Exercise | None, error: str) -> QListWidgetItem:
     if exercise is None:
-        item = QListWidgetItem(f"{name} (cannot be loaded)")
+        item = QListWidgetItem(
+            QCoreApplication.translate("ExerciseDialog", "{0} (cannot be loaded)").format(name)
+        )
         item.setToolTip(error)
         item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEnabled)
     else:
@@ -148,27 +151,35 @@ def _item(name: str, exercise: Exercise | None, error: str) -> QListWidgetItem:
 def exercise_html(exercise: Exercise) -> str:
     """The exercise as the trainee may read it: no true tool frame."""
     tol = exercise.tolerances
-    limits = [f"TCP position within {tol.position_mm:g} mm"]
+    tr = QCoreApplication.translate
+    limits = [tr("ExerciseDialog", "TCP position within {0:g} mm").format(tol.position_mm)]
     if tol.orientation_deg is not None:
-        limits.append(f"orientation within {tol.orientation_deg:g}°")
-    limits.append(f"at least {tol.min_touches} touches")
-    errors = exercise.error_model.describe() or ["no error model: exact robot and encoders"]
-    distance = "shown" if exercise.distance_shown else "hidden (only contact / no contact)"
+        limits.append(tr("ExerciseDialog", "orientation within {0:g}°").format(tol.orientation_deg))
+    limits.append(tr("ExerciseDialog", "at least {0} touches").format(tol.min_touches))
+    errors = exercise.error_model.describe() or [
+        tr("ExerciseDialog", "no error model: exact robot and encoders")
+    ]
+    distance = (
+        tr("ExerciseDialog", "shown")
+        if exercise.distance_shown
+        else tr("ExerciseDialog", "hidden (only contact / no contact)")
+    )
     facts = [
-        ("Level", exercise.level),
-        ("Robot", exercise.robot),
-        ("Tool", exercise.tool),
-        ("Procedure", exercise.procedure),
-        ("Tip-to-spike distance", distance),
-        ("To pass", "; ".join(limits)),
+        (tr("ExerciseDialog", "Level"), exercise.level),
+        (tr("ExerciseDialog", "Robot"), exercise.robot),
+        (tr("ExerciseDialog", "Tool"), exercise.tool),
+        (tr("ExerciseDialog", "Procedure"), exercise.procedure),
+        (tr("ExerciseDialog", "Tip-to-spike distance"), distance),
+        (tr("ExerciseDialog", "To pass"), "; ".join(limits)),
     ]
     rows = "".join(
         f"<tr><td><b>{html.escape(k)}</b></td><td>{html.escape(v)}</td></tr>" for k, v in facts
     )
     error_items = "".join(f"<li>{html.escape(line)}</li>" for line in errors)
+    errors_title = html.escape(tr("ExerciseDialog", "Errors in this cell"))
     return (
         f"<h3>{html.escape(exercise.title)}</h3>"
         f"<p>{html.escape(exercise.instructions)}</p>"
         f"<table cellspacing='4'>{rows}</table>"
-        f"<p><b>Errors in this cell</b></p><ul>{error_items}</ul>"
+        f"<p><b>{errors_title}</b></p><ul>{error_items}</ul>"
     )

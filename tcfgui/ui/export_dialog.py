@@ -36,12 +36,12 @@ class ExportDialog(QDialog):
 
     def __init__(self, T_flange_tool, vendor: str | None = None, parent: QWidget | None = None):
         super().__init__(parent)
-        self.setWindowTitle("Export tool")
+        self.setWindowTitle(self.tr("Export tool"))
         self.resize(560, 360)
         self._T = T_flange_tool
         layout = QVBoxLayout(self)
         row = QHBoxLayout()
-        row.addWidget(QLabel("Format"))
+        row.addWidget(QLabel(self.tr("Format")))
         self.format_combo = QComboBox()
         for fmt in EXPORT_FORMATS:
             self.format_combo.addItem(FORMAT_TITLES[fmt], fmt)
@@ -49,7 +49,7 @@ class ExportDialog(QDialog):
         if default in EXPORT_FORMATS:
             self.format_combo.setCurrentIndex(EXPORT_FORMATS.index(default))
         row.addWidget(self.format_combo, 1)
-        row.addWidget(QLabel("Tool name"))
+        row.addWidget(QLabel(self.tr("Tool name")))
         self.name_edit = QLineEdit("tool1")
         row.addWidget(self.name_edit)
         layout.addLayout(row)
@@ -58,9 +58,9 @@ class ExportDialog(QDialog):
         self.text.setFont(QFontDatabase.systemFont(QFontDatabase.SystemFont.FixedFont))
         layout.addWidget(self.text, 1)
         buttons = QHBoxLayout()
-        self.copy_button = QPushButton("Copy to clipboard")
-        self.save_button = QPushButton("Save…")
-        close = QPushButton("Close")
+        self.copy_button = QPushButton(self.tr("Copy to clipboard"))
+        self.save_button = QPushButton(self.tr("Save…"))
+        close = QPushButton(self.tr("Close"))
         buttons.addWidget(self.copy_button)
         buttons.addWidget(self.save_button)
         buttons.addStretch(1)
@@ -88,7 +88,7 @@ class ExportDialog(QDialog):
         """Ask for a file name and write the text atomically."""
         fmt = self.format_combo.currentData()
         path, _ = QFileDialog.getSaveFileName(
-            self, "Save tool definition", f"{self.name_edit.text()}{FILE_SUFFIX[fmt]}"
+            self, self.tr("Save tool definition"), f"{self.name_edit.text()}{FILE_SUFFIX[fmt]}"
         )
         if path:
             self.save_to(path)
@@ -98,6 +98,9 @@ class ExportDialog(QDialog):
         try:
             atomic_write_text(path, self.text.toPlainText())
         except OSError as err:
-            QMessageBox.critical(self, "Cannot save tool definition", f"{path}: {err.strerror}")
+            QMessageBox.critical(
+                self, self.tr("Cannot save tool definition"), f"{path}: {err.strerror}"
+            )
+
             return False
         return True

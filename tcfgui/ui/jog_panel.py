@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QLocale, Qt, QTimer
+from PySide6.QtCore import QT_TRANSLATE_NOOP, QLocale, Qt, QTimer
 from PySide6.QtGui import QKeySequence, QShortcut
 from PySide6.QtWidgets import (
     QComboBox,
@@ -28,14 +28,15 @@ from PySide6.QtWidgets import (
 from tcfgui.ui.session_controller import SessionController
 
 #: Joint step choices (label, degrees; None = continuous).
-JOINT_STEPS = (("1°", 1.0), ("0.1°", 0.1), ("0.01°", 0.01), ("continuous", None))
+CONTINUOUS = QT_TRANSLATE_NOOP("JogPanel", "continuous")
+JOINT_STEPS = (("1°", 1.0), ("0.1°", 0.1), ("0.01°", 0.01), (CONTINUOUS, None))
 #: Cartesian step choices (label, mm or degrees; None = continuous).
 CARTESIAN_STEPS = (
     ("10 mm | °", 10.0),
     ("1 mm | °", 1.0),
     ("0.1 mm | °", 0.1),
     ("0.01 mm | °", 0.01),
-    ("continuous", None),
+    (CONTINUOUS, None),
 )
 #: Continuous jog speeds at 100 % override: deg/s for joints, mm/s and deg/s Cartesian.
 MAX_JOINT_SPEED_DEG_S = 30.0
@@ -115,20 +116,21 @@ class JogPanel(QWidget):
     # -- building ------------------------------------------------------------------------
 
     def _build_joint_group(self) -> QGroupBox:
-        box = QGroupBox("Joint jog")
+        box = QGroupBox(self.tr("Joint jog"))
+        self.joint_group = box
         grid = QGridLayout(box)
-        grid.addWidget(QLabel("Step"), 0, 0)
+        grid.addWidget(QLabel(self.tr("Step")), 0, 0)
         self.joint_step = QComboBox()
         for text, value in JOINT_STEPS:
-            self.joint_step.addItem(text, value)
+            self.joint_step.addItem(self.tr(text), value)
         self.joint_step.currentIndexChanged.connect(self._on_step_changed)
         grid.addWidget(self.joint_step, 0, 1, 1, 2)
-        grid.addWidget(QLabel("Speed"), 0, 3)
+        grid.addWidget(QLabel(self.tr("Speed")), 0, 3)
         self.speed = QSpinBox()
         self.speed.setRange(1, 100)
         self.speed.setValue(50)
         self.speed.setSuffix(" %")
-        self.speed.setToolTip("Speed override for continuous jogging")
+        self.speed.setToolTip(self.tr("Speed override for continuous jogging"))
         grid.addWidget(self.speed, 0, 4, 1, 2)
         for i in range(6):
             self._add_joint_row(grid, i)
@@ -139,20 +141,30 @@ class JogPanel(QWidget):
         row = 1 + 2 * i
         name = QLabel(f"<b>J{i + 1}</b>")
         spin = JointSpinBox()
-        spin.setToolTip(f"Joint {i + 1} angle (degrees); type a value and press Enter")
+        spin.setToolTip(
+            self.tr("Joint {joint} angle (degrees); type a value and press Enter").format(
+                joint=i + 1
+            )
+        )
         spin.valueChanged.connect(lambda value, i=i: self._on_spin_changed(i, value))
         minus = JogButton("−", lambda dt, i=i: self._jog_joint(i, -1.0, dt))
         plus = JogButton("+", lambda dt, i=i: self._jog_joint(i, +1.0, dt))
         key_plus, key_minus = JOG_KEYS[i]
         for button, key, sign in ((minus, key_minus, "−"), (plus, key_plus, "+")):
-            button.setToolTip(f"Jog joint {i + 1} {sign} (key {key})")
+            button.setToolTip(
+                self.tr("Jog joint {joint} {sign} (key {key})").format(
+                    joint=i + 1, sign=sign, key=key
+                )
+            )
             QShortcut(QKeySequence(key), self, button.click)
         grid.addWidget(name, row, 0)
         grid.addWidget(minus, row, 1)
         grid.addWidget(spin, row, 2, 1, 2)
         grid.addWidget(plus, row, 4)
         slider = QSlider(Qt.Orientation.Horizontal)
-        slider.setToolTip(f"Joint {i + 1}: drag to move (0.01° resolution)")
+        slider.setToolTip(
+            self.tr("Joint {joint}: drag to move (0.01° resolution)").format(joint=i + 1)
+        )
         slider.valueChanged.connect(lambda value, i=i: self._on_slider_changed(i, value))
         limits = QLabel()
         limits.setStyleSheet("color: gray; font-size: 9pt")
@@ -164,19 +176,20 @@ class JogPanel(QWidget):
         self.joint_buttons.append((minus, plus))
 
     def _build_cartesian_group(self) -> QGroupBox:
-        box = QGroupBox("Cartesian jog (about the active TCP)")
+        box = QGroupBox(self.tr("Cartesian jog (about the active TCP)"))
+        self.cartesian_group = box
         grid = QGridLayout(box)
-        grid.addWidget(QLabel("Frame"), 0, 0)
+        grid.addWidget(QLabel(self.tr("Frame")), 0, 0)
         self.frame = QComboBox()
-        self.frame.addItem("Base", "base")
-        self.frame.addItem("Tool", "tool")
-        self.frame.setToolTip("Jog along / about the base axes or the active tool's axes")
+        self.frame.addItem(self.tr("Base"), "base")
+        self.frame.addItem(self.tr("Tool"), "tool")
+        self.frame.setToolTip(self.tr("Jog along / about the base axes or the active tool's axes"))
         self.frame.currentIndexChanged.connect(self._on_frame_changed)
         grid.addWidget(self.frame, 0, 1)
-        grid.addWidget(QLabel("Step"), 0, 2)
+        grid.addWidget(QLabel(self.tr("Step")), 0, 2)
         self.cartesian_step = QComboBox()
         for text, value in CARTESIAN_STEPS:
-            self.cartesian_step.addItem(text, value)
+            self.cartesian_step.addItem(self.tr(text), value)
         self.cartesian_step.currentIndexChanged.connect(self._on_step_changed)
         grid.addWidget(self.cartesian_step, 0, 3)
         for axis in range(6):
@@ -189,9 +202,13 @@ class JogPanel(QWidget):
         minus = JogButton(f"{name} −", lambda dt, a=axis: self._jog_cartesian(a, -1.0, dt))
         plus = JogButton(f"{name} +", lambda dt, a=axis: self._jog_cartesian(a, +1.0, dt))
         key_plus, key_minus = JOG_KEYS[axis]
-        kind = "Move along" if axis < 3 else "Turn about"
+        tip = (
+            self.tr("Move along {axis} {sign} (key Shift+{key})")
+            if axis < 3
+            else self.tr("Turn about {axis} {sign} (key Shift+{key})")
+        )
         for button, key, sign in ((minus, key_minus, "−"), (plus, key_plus, "+")):
-            button.setToolTip(f"{kind} {name[-1]} {sign} (key Shift+{key})")
+            button.setToolTip(tip.format(axis=name[-1], sign=sign, key=key))
             QShortcut(QKeySequence(f"Shift+{key}"), self, button.click)
         grid.addWidget(minus, row, column)
         grid.addWidget(plus, row, column + 1)
@@ -251,7 +268,12 @@ class JogPanel(QWidget):
                 self.spins[i].setRange(lo, hi)
                 self.sliders[i].setRange(round(lo * SLIDER_SCALE), round(hi * SLIDER_SCALE))
                 self.range_labels[i].setText(f"{lo:+.0f}° … {hi:+.0f}°")
-                self.range_labels[i].setToolTip(f"Joint {i + 1} limits: {lo:+.2f}° to {hi:+.2f}°")
+                self.range_labels[i].setToolTip(
+                    self.tr("Joint {joint} limits: {lo:+.2f}° to {hi:+.2f}°").format(
+                        joint=i + 1, lo=lo, hi=hi
+                    )
+                )
+
         finally:
             self._syncing = False
         self._on_controller_joints_changed()

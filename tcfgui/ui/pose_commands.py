@@ -6,6 +6,7 @@ when the command is pushed onto the window's ``QUndoStack``.
 
 from __future__ import annotations
 
+from PySide6.QtCore import QCoreApplication
 from PySide6.QtGui import QUndoCommand
 
 from tcfgui.core.poseset import Pose
@@ -16,7 +17,9 @@ class CapturePoseCommand(QUndoCommand):
     """Capture the current joints as a new pose (undo removes it)."""
 
     def __init__(self, controller: SessionController, role: str, label: str | None = None):
-        super().__init__(f"Capture {role} pose")
+        super().__init__(
+            QCoreApplication.translate("PoseCommands", "Capture {0} pose").format(role)
+        )
         self._controller, self._role, self._label = controller, role, label
         self._index: int | None = None
         self._pose: Pose | None = None
@@ -24,7 +27,9 @@ class CapturePoseCommand(QUndoCommand):
     def redo(self) -> None:
         if self._pose is None:
             self._index, self._pose = self._controller.capture(self._role, self._label)
-            self.setText(f"Capture {self._pose.label}")
+            self.setText(
+                QCoreApplication.translate("PoseCommands", "Capture {0}").format(self._pose.label)
+            )
         else:
             self._controller.insert_pose(self._index, self._pose)
 
@@ -37,7 +42,9 @@ class DeletePoseCommand(QUndoCommand):
 
     def __init__(self, controller: SessionController, index: int):
         self._pose = controller.session.poses[index]
-        super().__init__(f"Delete {self._pose.label}")
+        super().__init__(
+            QCoreApplication.translate("PoseCommands", "Delete {0}").format(self._pose.label)
+        )
         self._controller, self._index = controller, index
 
     def redo(self) -> None:
@@ -52,7 +59,14 @@ class MovePoseCommand(QUndoCommand):
 
     def __init__(self, controller: SessionController, index: int, new_index: int):
         label = controller.session.poses[index].label
-        super().__init__(f"Move {label} {'up' if new_index < index else 'down'}")
+        tr = QCoreApplication.translate
+        text = (
+            tr("PoseCommands", "Move {0} up")
+            if new_index < index
+            else tr("PoseCommands", "Move {0} down")
+        )
+        super().__init__(text.format(label))
+
         self._controller, self._index, self._new_index = controller, index, new_index
 
     def redo(self) -> None:
@@ -67,7 +81,9 @@ class RelabelPoseCommand(QUndoCommand):
 
     def __init__(self, controller: SessionController, index: int, label: str):
         self._old = controller.session.poses[index].label
-        super().__init__(f"Rename {self._old} to {label}")
+        super().__init__(
+            QCoreApplication.translate("PoseCommands", "Rename {0} to {1}").format(self._old, label)
+        )
         self._controller, self._index, self._new = controller, index, label
 
     def redo(self) -> None:
@@ -83,7 +99,12 @@ class SetRoleCommand(QUndoCommand):
     def __init__(self, controller: SessionController, index: int, role: str):
         pose = controller.session.poses[index]
         self._old = pose.role
-        super().__init__(f"Set {pose.label} role to {role}")
+        super().__init__(
+            QCoreApplication.translate("PoseCommands", "Set {0} role to {1}").format(
+                pose.label, role
+            )
+        )
+
         self._controller, self._index, self._new = controller, index, role
 
     def redo(self) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QT_TRANSLATE_NOOP, QCoreApplication, Qt, Signal
 from PySide6.QtGui import QKeySequence, QShortcut, QUndoStack
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -36,21 +36,26 @@ from tcfgui.ui.session_controller import SessionController
 
 #: Role names as the trainee reads them.
 ROLE_TITLES = {
-    "tcp": "touch (tcp)",
-    "orient-origin": "orient origin",
-    "orient-x": "orient +x",
-    "orient-z": "orient +z",
+    "tcp": QT_TRANSLATE_NOOP("PoseTablePanel", "touch (tcp)"),
+    "orient-origin": QT_TRANSLATE_NOOP("PoseTablePanel", "orient origin"),
+    "orient-x": QT_TRANSLATE_NOOP("PoseTablePanel", "orient +x"),
+    "orient-z": QT_TRANSLATE_NOOP("PoseTablePanel", "orient +z"),
 }
-COLUMNS = ("Label", "Role", "J1", "J2", "J3", "J4", "J5", "J6", "Residual")
+COLUMNS = (
+    QT_TRANSLATE_NOOP("PoseTablePanel", "Label"),
+    QT_TRANSLATE_NOOP("PoseTablePanel", "Role"),
+    *(f"J{i}" for i in range(1, 7)),
+    QT_TRANSLATE_NOOP("PoseTablePanel", "Resid. mm"),
+)
 LABEL_COLUMN, ROLE_COLUMN, RESIDUAL_COLUMN = 0, 1, 8
 CAPTURE_KEY = "Ctrl+Return"
 
 
 def role_combo(parent: QWidget | None = None) -> QComboBox:
-    """A combo box listing the pose roles (item data = role key)."""
+    """A combo box listing the pose roles (item data = role key), in the UI language."""
     combo = QComboBox(parent)
     for role in ROLES:
-        combo.addItem(ROLE_TITLES[role], role)
+        combo.addItem(QCoreApplication.translate("PoseTablePanel", ROLE_TITLES[role]), role)
     return combo
 
 
@@ -79,16 +84,20 @@ class PoseTablePanel(QWidget):
 
     def _build_capture_bar(self) -> QHBoxLayout:
         bar = QHBoxLayout()
-        bar.addWidget(QLabel("Role"))
+        bar.addWidget(QLabel(self.tr("Role")))
         self.capture_role = role_combo()
-        self.capture_role.setToolTip("Role of the next captured pose")
+        self.capture_role.setToolTip(self.tr("Role of the next captured pose"))
         bar.addWidget(self.capture_role)
         self.capture_label = QLineEdit()
-        self.capture_label.setPlaceholderText("label (automatic)")
-        self.capture_label.setToolTip("Label of the next captured pose; empty for P1, P2 ...")
+        self.capture_label.setPlaceholderText(self.tr("label (automatic)"))
+        self.capture_label.setToolTip(
+            self.tr("Label of the next captured pose; empty for P1, P2 ...")
+        )
         bar.addWidget(self.capture_label, 1)
-        self.capture_button = QPushButton("Capture")
-        self.capture_button.setToolTip(f"Record the current joints as a pose ({CAPTURE_KEY})")
+        self.capture_button = QPushButton(self.tr("Capture"))
+        self.capture_button.setToolTip(
+            self.tr("Record the current joints as a pose ({key})").format(key=CAPTURE_KEY)
+        )
         self.capture_button.setStyleSheet("font-weight: bold")
         self.capture_button.clicked.connect(self._on_capture_clicked)
         QShortcut(QKeySequence(CAPTURE_KEY), self, self.capture_button.click)
@@ -97,11 +106,13 @@ class PoseTablePanel(QWidget):
 
     def _build_table(self) -> QTableWidget:
         table = QTableWidget(0, len(COLUMNS))
-        table.setHorizontalHeaderLabels([*COLUMNS[:8], "Resid. mm"])
+        table.setHorizontalHeaderLabels([self.tr(title) for title in COLUMNS])
         for column in range(2, 8):
-            table.horizontalHeaderItem(column).setToolTip(f"Joint {column - 1} (degrees)")
+            table.horizontalHeaderItem(column).setToolTip(
+                self.tr("Joint {joint} (degrees)").format(joint=column - 1)
+            )
         table.horizontalHeaderItem(RESIDUAL_COLUMN).setToolTip(
-            "Distance (mm) of this touch's tip from the estimated reference point"
+            self.tr("Distance (mm) of this touch's tip from the estimated reference point")
         )
         table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         table.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
@@ -119,15 +130,15 @@ class PoseTablePanel(QWidget):
 
     def _build_buttons(self) -> QHBoxLayout:
         row = QHBoxLayout()
-        self.goto_button = QPushButton("Go to pose")
-        self.goto_button.setToolTip("Move the robot back to the selected pose")
+        self.goto_button = QPushButton(self.tr("Go to pose"))
+        self.goto_button.setToolTip(self.tr("Move the robot back to the selected pose"))
         self.goto_button.clicked.connect(self._on_goto_clicked)
-        self.up_button = QPushButton("Move up")
+        self.up_button = QPushButton(self.tr("Move up"))
         self.up_button.clicked.connect(lambda: self._move_selected(-1))
-        self.down_button = QPushButton("Move down")
+        self.down_button = QPushButton(self.tr("Move down"))
         self.down_button.clicked.connect(lambda: self._move_selected(+1))
-        self.delete_button = QPushButton("Delete")
-        self.delete_button.setToolTip("Delete the selected pose (Del)")
+        self.delete_button = QPushButton(self.tr("Delete"))
+        self.delete_button.setToolTip(self.tr("Delete the selected pose (Del)"))
         self.delete_button.clicked.connect(self._on_delete_clicked)
         shortcut = QShortcut(QKeySequence(QKeySequence.StandardKey.Delete), self.table)
         shortcut.activated.connect(self._on_delete_clicked)
@@ -211,7 +222,7 @@ class PoseTablePanel(QWidget):
         joints = (
             [f"{math.degrees(v):.2f}" for v in pose.joints]
             if pose.joints is not None
-            else ["flange"] + [""] * 5
+            else [self.tr("flange")] + [""] * 5
         )
         texts = [pose.label, "", *joints, "—" if residual is None else f"{residual:.4f}"]
         for column, text in enumerate(texts):
@@ -231,7 +242,8 @@ class PoseTablePanel(QWidget):
         combo = self.table.cellWidget(row, ROLE_COLUMN)
         if combo is None:
             combo = role_combo()
-            combo.setToolTip("Role of this pose (undoable)")
+            combo.setToolTip(self.tr("Role of this pose (undoable)"))
+
             combo.currentIndexChanged.connect(lambda _i, c=combo: self._on_combo(c))
             self.table.setCellWidget(row, ROLE_COLUMN, combo)
         combo.setCurrentIndex(combo.findData(pose.role))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import QCoreApplication
 from PySide6.QtWidgets import QWidget
 
 BAR_COLOUR = (70, 130, 200)
@@ -20,8 +21,9 @@ class ResidualPlot(pg.PlotWidget):
         self.setMouseEnabled(x=False, y=False)
         self.hideButtons()
         plot = self.getPlotItem()
-        plot.setLabel("left", "residual (mm)")
-        plot.setTitle("Residual per touch", size="9pt")
+        plot.setLabel("left", QCoreApplication.translate("ResidualPlot", "residual (mm)"))
+        plot.setTitle(QCoreApplication.translate("ResidualPlot", "Residual per touch"), size="9pt")
+
         plot.showGrid(y=True, alpha=0.3)
         self._bars = pg.BarGraphItem(x=[], height=[], width=0.6, brush=BAR_COLOUR)
         plot.addItem(self._bars)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import html
 
 import numpy as np
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QT_TRANSLATE_NOOP, Signal
 from PySide6.QtGui import QFontDatabase
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -29,9 +29,9 @@ from tcfgui.ui.residual_plot import ResidualPlot
 from tcfgui.ui.session_controller import SessionController
 
 METHOD_TITLES = {
-    "pivot": "pivot (TCP and point together)",
-    "paper": "paper (differences to pose 1)",
-    "robust": "robust (rejects outliers)",
+    "pivot": QT_TRANSLATE_NOOP("ResultsPanel", "pivot (TCP and point together)"),
+    "paper": QT_TRANSLATE_NOOP("ResultsPanel", "paper (differences to pose 1)"),
+    "robust": QT_TRANSLATE_NOOP("ResultsPanel", "robust (rejects outliers)"),
 }
 SOLVE_KEY = "F5"
 
@@ -63,20 +63,22 @@ class ResultsPanel(QWidget):
 
     def _build_controls(self) -> QHBoxLayout:
         row = QHBoxLayout()
-        row.addWidget(QLabel("Method"))
+        row.addWidget(QLabel(self.tr("Method")))
         self.method_combo = QComboBox()
         for method in METHODS:
-            self.method_combo.addItem(METHOD_TITLES[method], method)
-        self.method_combo.setToolTip("Position solver for the touch poses")
+            self.method_combo.addItem(self.tr(METHOD_TITLES[method]), method)
+        self.method_combo.setToolTip(self.tr("Position solver for the touch poses"))
         self.method_combo.currentIndexChanged.connect(self._on_method_changed)
         row.addWidget(self.method_combo, 1)
-        self.solve_button = QPushButton("Solve")
-        self.solve_button.setToolTip(f"Identify the tool from the captured poses ({SOLVE_KEY})")
+        self.solve_button = QPushButton(self.tr("Solve"))
+        self.solve_button.setToolTip(
+            self.tr("Identify the tool from the captured poses ({key})").format(key=SOLVE_KEY)
+        )
         self.solve_button.setShortcut(SOLVE_KEY)
         self.solve_button.clicked.connect(self._controller.solve)
         row.addWidget(self.solve_button)
-        self.auto_check = QCheckBox("auto")
-        self.auto_check.setToolTip("Solve again whenever the pose list changes")
+        self.auto_check = QCheckBox(self.tr("auto"))
+        self.auto_check.setToolTip(self.tr("Solve again whenever the pose list changes"))
         self.auto_check.setChecked(self._controller.auto_solve)
         self.auto_check.toggled.connect(self._on_auto_toggled)
         row.addWidget(self.auto_check)
@@ -88,7 +90,7 @@ class ResultsPanel(QWidget):
         self.tcp_labels = [QLabel() for _ in range(3)]
         for axis, label in zip("xyz", self.tcp_labels, strict=True):
             label.setFont(mono)
-            form.addRow(f"TCP {axis} (mm)", label)
+            form.addRow(self.tr("TCP {axis} (mm)").format(axis=axis), label)
         self.pivot_label = QLabel()
         self.residual_label = QLabel()
         self.condition_label = QLabel()
@@ -96,24 +98,28 @@ class ResultsPanel(QWidget):
         self.matrix_label.setFont(mono)
         self.euler_label = QLabel()
         self.euler_label.setWordWrap(True)
-        form.addRow("Reference point (mm)", self.pivot_label)
-        form.addRow("Residual RMS / max", self.residual_label)
-        form.addRow("Condition number", self.condition_label)
-        form.addRow("R flange→tool", self.matrix_label)
-        self.euler_row_label = QLabel("Orientation")
+        form.addRow(self.tr("Reference point (mm)"), self.pivot_label)
+        form.addRow(self.tr("Residual RMS / max"), self.residual_label)
+        form.addRow(self.tr("Condition number"), self.condition_label)
+        form.addRow(self.tr("R flange→tool"), self.matrix_label)
+        self.euler_row_label = QLabel(self.tr("Orientation"))
         form.addRow(self.euler_row_label, self.euler_label)
         return form
 
     def _build_buttons(self) -> QHBoxLayout:
         row = QHBoxLayout()
-        self.apply_button = QPushButton("Apply as active tool")
-        self.apply_button.setToolTip("Jog and report the identified TCP instead of the flange")
+        self.apply_button = QPushButton(self.tr("Apply as active tool"))
+        self.apply_button.setToolTip(
+            self.tr("Jog and report the identified TCP instead of the flange")
+        )
         self.apply_button.clicked.connect(self._controller.apply_identified_tool)
-        self.flange_button = QPushButton("Use flange")
-        self.flange_button.setToolTip("Make the bare flange the active TCP again")
+        self.flange_button = QPushButton(self.tr("Use flange"))
+        self.flange_button.setToolTip(self.tr("Make the bare flange the active TCP again"))
         self.flange_button.clicked.connect(self._controller.use_flange_as_tool)
-        self.export_button = QPushButton("Export…")
-        self.export_button.setToolTip("The tool as ABB, KUKA, FANUC, UR or Staubli program text")
+        self.export_button = QPushButton(self.tr("Export…"))
+        self.export_button.setToolTip(
+            self.tr("The tool as ABB, KUKA, FANUC, UR or Staubli program text")
+        )
         self.export_button.clicked.connect(self.export_requested)
         for button in (self.apply_button, self.flange_button, self.export_button):
             row.addWidget(button)
@@ -153,8 +159,9 @@ class ResultsPanel(QWidget):
         self.pivot_label.setText(", ".join(f"{v:.3f}" for v in pos.pivot_mm))
         self.residual_label.setText(f"{pos.rms_mm:.6f} / {pos.max_mm:.6f} mm")
         self.condition_label.setText(
-            f"{pos.condition_number:.3g} (smallest singular value "
-            f"{pos.smallest_singular_value:.3g})"
+            self.tr("{condition:.3g} (smallest singular value {smallest:.3g})").format(
+                condition=pos.condition_number, smallest=pos.smallest_singular_value
+            )
         )
         self._show_orientation(solution)
         self._show_notes(solution.warnings, ok=True)
@@ -167,12 +174,13 @@ class ResultsPanel(QWidget):
         vendor = self._controller.session.robot.vendor
         parts = pose_in_vendor_convention(solution.T_flange_tool, vendor)[3:]
         values = ", ".join(f"{name} {value:.4f}{_unit(unit)}" for name, value, unit in parts)
-        self.euler_row_label.setText(f"Orientation ({vendor or 'yaw-pitch-roll'})")
+        convention = vendor or self.tr("yaw-pitch-roll")
+        self.euler_row_label.setText(self.tr("Orientation ({0})").format(convention))
         if solution.orientation is None:
-            values += " (not identified: tool axes parallel to the flange)"
+            values += self.tr(" (not identified: tool axes parallel to the flange)")
         else:
             angle = np.degrees(solution.orientation.non_orthogonality_rad)
-            values += f"; X/Z non-orthogonality {angle:.4f}°"
+            values += self.tr("; X/Z non-orthogonality {0:.4f}°").format(angle)
         self.euler_label.setText(values)
 
     def _show_no_solution(self, session) -> None:
@@ -185,12 +193,14 @@ class ResultsPanel(QWidget):
         if session.solve_error is not None:
             self._show_notes((str(session.solve_error),), ok=False)
         else:
-            self._show_notes(("Not solved yet: press Solve.",), ok=False)
+            self._show_notes((self.tr("Not solved yet: press Solve."),), ok=False)
 
     def _show_notes(self, notes, ok: bool) -> None:
         self._notes = list(notes)
         if not notes:
-            self.notes_label.setText("<span style='color:#2a7a2a'>No warnings.</span>")
+            no_warnings = html.escape(self.tr("No warnings."))
+            self.notes_label.setText(f"<span style='color:#2a7a2a'>{no_warnings}</span>")
+
             return
         colour = "#9a6a00" if ok else "#b03020"
         items = "".join(f"<li>{html.escape(note)}</li>" for note in notes)

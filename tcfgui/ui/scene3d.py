@@ -293,7 +293,9 @@ class Scene3D(QWidget):
             self._items = _GLItems(self)
             layout.addWidget(self._items.view)
         else:
-            self._notice = f"3D view unavailable: {reason}. Everything else works."
+            self._notice = self.tr("3D view unavailable: {0}. Everything else works.").format(
+                reason
+            )
             label = QLabel(self._notice, self)
             label.setObjectName("scene3d_notice")
             label.setAlignment(Qt.AlignmentFlag.AlignCenter)
@@ -504,12 +506,16 @@ class Scene3D(QWidget):
             r, g, b = (int(255 * c) for c in color[:3])
             return f"<span style='color: rgb({r},{g},{b})'>{symbol}</span>"
 
+        axes = "".join(swatch(colour, "━") for colour in AXIS_COLORS[:3])
+        title = self.tr("residuals × {0:g}").format(self._factor)
+        tip, residual = self.tr("captured tip"), self.tr("residual")
+        reference = self.tr("reference point (estimate)")
+        frames = self.tr("x y z: base, flange, identified tool")
         return (
-            f"<b>residuals × {self._factor:g}</b><br>"
-            f"{swatch(TIP_COLOR)} captured tip &nbsp; {swatch(RESIDUAL_COLOR, '━')} residual<br>"
-            f"{swatch(REFERENCE_COLOR)} reference point (estimate)<br>"
-            f"{swatch(AXIS_COLORS[0], '━')}{swatch(AXIS_COLORS[1], '━')}"
-            f"{swatch(AXIS_COLORS[2], '━')} x y z: base, flange, identified tool"
+            f"<b>{title}</b><br>"
+            f"{swatch(TIP_COLOR)} {tip} &nbsp; {swatch(RESIDUAL_COLOR, '━')} {residual}<br>"
+            f"{swatch(REFERENCE_COLOR)} {reference}<br>"
+            f"{axes} {frames}"
         )
 
     def _update_legend(self) -> None:

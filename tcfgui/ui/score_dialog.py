@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import html
 
+from PySide6.QtCore import QCoreApplication
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
@@ -45,9 +46,9 @@ class ScoreDialog(QDialog):
         parent: QWidget | None = None,
     ) -> None:
         super().__init__(parent)
-        self.setWindowTitle(f"Score — {exercise.title}")
+        self.setWindowTitle(self.tr("Score — {0}").format(exercise.title))
         layout = QVBoxLayout(self)
-        self.verdict_label = QLabel("PASSED" if score.passed else "FAILED")
+        self.verdict_label = QLabel(self.tr("PASSED") if score.passed else self.tr("FAILED"))
         self.verdict_label.setStyleSheet(PASS_STYLE if score.passed else FAIL_STYLE)
         layout.addWidget(self.verdict_label)
         form = QFormLayout()
@@ -57,15 +58,16 @@ class ScoreDialog(QDialog):
             self.rows[key] = label
             form.addRow(title, label)
         for key, title, tcp in (
-            ("identified_tcp", "Identified TCP (mm)", identified_tcp_mm),
-            ("true_tcp", "True TCP (mm)", true_tcp_mm),
+            ("identified_tcp", self.tr("Identified TCP (mm)"), identified_tcp_mm),
+            ("true_tcp", self.tr("True TCP (mm)"), true_tcp_mm),
         ):
             if tcp is not None:
                 self.rows[key] = QLabel(", ".join(f"{v:.3f}" for v in tcp))
                 form.addRow(title, self.rows[key])
         layout.addLayout(form)
         items = "".join(f"<li>{html.escape(line)}</li>" for line in score.feedback)
-        self.feedback_label = QLabel(f"<b>Feedback</b><ul style='margin:0'>{items}</ul>")
+        feedback = html.escape(self.tr("Feedback"))
+        self.feedback_label = QLabel(f"<b>{feedback}</b><ul style='margin:0'>{items}</ul>")
         self.feedback_label.setWordWrap(True)
         layout.addWidget(self.feedback_label)
         buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
@@ -83,10 +85,11 @@ class ScoreDialog(QDialog):
 
 def _rows(score, tolerances) -> list[tuple[str, str, str]]:
     """``(key, title, text)`` for each figure, with the tolerance it is held against."""
+    tr = QCoreApplication.translate
     rows = [
         (
             "position",
-            "Position error",
+            tr("ScoreDialog", "Position error"),
             _figure(score.position_error_mm, "mm", tolerances.position_mm),
         )
     ]
@@ -94,21 +97,27 @@ def _rows(score, tolerances) -> list[tuple[str, str, str]]:
         rows.append(
             (
                 "orientation",
-                "Orientation error",
+                tr("ScoreDialog", "Orientation error"),
                 _figure(score.orientation_error_deg, "°", tolerances.orientation_deg),
             )
         )
     rows += [
-        ("touches", "Touches", f"{score.touches} (at least {tolerances.min_touches})"),
-        ("spread", "Orientation spread", f"{score.spread_deg:.1f}°"),
-        ("residual", "Residual RMS", _figure(score.residual_rms_mm, "mm", None)),
+        (
+            "touches",
+            tr("ScoreDialog", "Touches"),
+            tr("ScoreDialog", "{0} (at least {1})").format(score.touches, tolerances.min_touches),
+        ),
+        ("spread", tr("ScoreDialog", "Orientation spread"), f"{score.spread_deg:.1f}°"),
+        ("residual", tr("ScoreDialog", "Residual RMS"), _figure(score.residual_rms_mm, "mm", None)),
     ]
     return rows
 
 
 def _figure(value, unit: str, tolerance) -> str:
     space = "" if unit == "°" else " "
-    text = "not identified" if value is None else f"{value:.3f}{space}{unit}"
+    tr = QCoreApplication.translate
+    text = tr("ScoreDialog", "not identified") if value is None else f"{value:.3f}{space}{unit}"
     if tolerance is not None:
-        text += f" (tolerance {tolerance:g}{space}{unit})"
+        text += tr("ScoreDialog", " (tolerance {0:g}{1}{2})").format(tolerance, space, unit)
+
     return text

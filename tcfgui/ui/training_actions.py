@@ -9,11 +9,12 @@ first opened, which keeps the window's start-up light.
 
 from __future__ import annotations
 
+from PySide6.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
 from tcfgui.core.errors import TcfguiError
 
-REPORT_FILTER = "PDF files (*.pdf);;All files (*)"
+REPORT_FILTER = QT_TRANSLATE_NOOP("TrainingMenu", "PDF files (*.pdf);;All files (*)")
 
 
 def install(window) -> QMenu:
@@ -23,12 +24,19 @@ def install(window) -> QMenu:
     identified tool), Export report… (a PDF). The dialogs are kept on ``window`` as
     ``training_dialogs`` so that a second click raises the open one.
     """
-    menu = window.menuBar().addMenu("&Training")
+    tr = QCoreApplication.translate
+    menu = window.menuBar().addMenu(tr("TrainingMenu", "&Training"))
     window.training_dialogs = {}
-    menu.addAction("&Guided procedure…").triggered.connect(lambda _=False: open_wizard(window))
-    menu.addAction("&Verify tool…").triggered.connect(lambda _=False: open_verification(window))
+    menu.addAction(tr("TrainingMenu", "&Guided procedure…")).triggered.connect(
+        lambda _=False: open_wizard(window)
+    )
+    menu.addAction(tr("TrainingMenu", "&Verify tool…")).triggered.connect(
+        lambda _=False: open_verification(window)
+    )
     menu.addSeparator()
-    menu.addAction("Export &report…").triggered.connect(lambda _=False: export_report(window))
+    menu.addAction(tr("TrainingMenu", "Export &report…")).triggered.connect(
+        lambda _=False: export_report(window)
+    )
     return menu
 
 
@@ -65,7 +73,12 @@ def export_report(window, path: str | None = None) -> str | None:
     from tcfgui.ui.report import report_from_window, write_report
 
     if path is None:
-        path, _ = QFileDialog.getSaveFileName(window, "Export report", "", REPORT_FILTER)
+        path, _ = QFileDialog.getSaveFileName(
+            window,
+            QCoreApplication.translate("TrainingMenu", "Export report"),
+            "",
+            QCoreApplication.translate("TrainingMenu", REPORT_FILTER),
+        )
         if not path:
             return None
         if not path.lower().endswith(".pdf"):
@@ -73,9 +86,16 @@ def export_report(window, path: str | None = None) -> str | None:
     try:
         write_report(report_from_window(window), path)
     except (OSError, TcfguiError) as err:
-        QMessageBox.critical(window, "Cannot write report", f"{path}: {err}")
+        QMessageBox.critical(
+            window,
+            QCoreApplication.translate("TrainingMenu", "Cannot write report"),
+            f"{path}: {err}",
+        )
         return None
-    window.statusBar().showMessage(f"Report written to {path}", 8000)
+    window.statusBar().showMessage(
+        QCoreApplication.translate("TrainingMenu", "Report written to {0}").format(path), 8000
+    )
+
     return path
 
 

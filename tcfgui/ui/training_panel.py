@@ -48,7 +48,8 @@ class ExerciseInfoPanel(QGroupBox):
     """The running exercise: title, level, instructions and the trainee's editable label."""
 
     def __init__(self, controller: SessionController, parent: QWidget | None = None) -> None:
-        super().__init__("Exercise", parent)
+        super().__init__(parent)
+        self.setTitle(self.tr("Exercise"))
         self._controller = controller
         layout = QVBoxLayout(self)
         self.title_label = QLabel()
@@ -64,10 +65,12 @@ class ExerciseInfoPanel(QGroupBox):
         layout.addWidget(self.title_label)
         layout.addWidget(_scrolled(self.instructions_label), 1)
         row = QHBoxLayout()
-        row.addWidget(QLabel("Trainee"))
+        row.addWidget(QLabel(self.tr("Trainee")))
         self.trainee_edit = QLineEdit()
-        self.trainee_edit.setPlaceholderText("your name")
-        self.trainee_edit.setToolTip("Written into the saved pose set (meta.trainee) for grading")
+        self.trainee_edit.setPlaceholderText(self.tr("your name"))
+        self.trainee_edit.setToolTip(
+            self.tr("Written into the saved pose set (meta.trainee) for grading")
+        )
         self.trainee_edit.editingFinished.connect(self._on_trainee_edited)
         row.addWidget(self.trainee_edit, 1)
         layout.addLayout(row)
@@ -81,7 +84,7 @@ class ExerciseInfoPanel(QGroupBox):
     def _on_controller_exercise_changed(self) -> None:
         exercise = self._controller.exercise
         if exercise is None:
-            self.title_label.setText("No exercise running: Exercise ▸ Start exercise…")
+            self.title_label.setText(self.tr("No exercise running: Exercise ▸ Start exercise…"))
             self.instructions_label.clear()
         else:
             self.title_label.setText(
@@ -114,27 +117,31 @@ class TrainingPanel(QWidget):
     # -- building ------------------------------------------------------------------------
 
     def _build_live_box(self) -> QGroupBox:
-        box = QGroupBox("While capturing")
+        box = QGroupBox(self.tr("While capturing"))
         grid = QGridLayout(box)
-        grid.addWidget(QLabel("Tip → spike"), 0, 0)
+        grid.addWidget(QLabel(self.tr("Tip → spike")), 0, 0)
         self.contact_label = QLabel()
         self.contact_label.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.contact_label.setToolTip("Contact counts when the tip is closer than the threshold")
+        self.contact_label.setToolTip(
+            self.tr("Contact counts when the tip is closer than the threshold")
+        )
         grid.addWidget(self.contact_label, 0, 1)
         self.advice_label = QLabel()
         self.advice_label.setTextFormat(Qt.TextFormat.RichText)
         self.advice_label.setWordWrap(True)
         self.advice_label.setAlignment(Qt.AlignmentFlag.AlignTop)
         self.advice_label.setToolTip(
-            "Predicted from the captured touches with 0.1 mm touch noise: how well the TCP "
-            "is determined, and which extra tilt would help most"
+            self.tr(
+                "Predicted from the captured touches with 0.1 mm touch noise: how well the TCP "
+                "is determined, and which extra tilt would help most"
+            )
         )
         grid.addWidget(self.advice_label, 1, 0, 1, 2)
         grid.setRowStretch(1, 1)
         grid.setColumnStretch(1, 1)
-        self.submit_button = QPushButton("Submit for scoring")
+        self.submit_button = QPushButton(self.tr("Submit for scoring"))
         self.submit_button.setToolTip(
-            "Score the identified tool against the exercise's hidden true tool"
+            self.tr("Score the identified tool against the exercise's hidden true tool")
         )
         self.submit_button.setStyleSheet("font-weight: bold")
         self.submit_button.clicked.connect(self.submit_requested)
@@ -142,15 +149,17 @@ class TrainingPanel(QWidget):
         return box
 
     def _build_teaching_box(self) -> QGroupBox:
-        box = QGroupBox("Residual vs. true error")
+        box = QGroupBox(self.tr("Residual vs. true error"))
         layout = QVBoxLayout(box)
         self.teaching_label = QLabel()
         self.teaching_label.setTextFormat(Qt.TextFormat.RichText)
         self.teaching_label.setWordWrap(True)
         self.teaching_label.setAlignment(Qt.AlignmentFlag.AlignTop)
         self.teaching_label.setToolTip(
-            "The true error is known only to the simulator: a small residual from similar "
-            "poses can hide a large TCP error"
+            self.tr(
+                "The true error is known only to the simulator: a small residual from similar "
+                "poses can hide a large TCP error"
+            )
         )
         layout.addWidget(_scrolled(self.teaching_label), 1)
         self.score_label = QLabel()
@@ -176,9 +185,10 @@ class TrainingPanel(QWidget):
         touching = distance <= cell.contact_threshold_mm
         shown = getattr(cell, "distance_shown", True)
         if touching:
-            text = f"● contact ({distance:.3f} mm)" if shown else "● contact"
+            text = self.tr("● contact ({0:.3f} mm)") if shown else self.tr("● contact")
         else:
-            text = f"no contact: {distance:.3f} mm" if shown else "no contact"
+            text = self.tr("no contact: {0:.3f} mm") if shown else self.tr("no contact")
+        text = text.format(distance)
         self.contact_label.setText(text)
         self.contact_label.setStyleSheet(CONTACT_STYLE if touching else NO_CONTACT_STYLE)
 
@@ -189,8 +199,9 @@ class TrainingPanel(QWidget):
         if std is not None:
             parts = ", ".join(f"{axis} {value:.3f}" for axis, value in zip("xyz", std, strict=True))
             lines.append(
-                f"Predicted TCP std from {len(T_touches)} touches: <b>{parts} mm</b> "
-                f"(total {float(np.linalg.norm(std)):.3f} mm)."
+                self.tr(
+                    "Predicted TCP std from {n} touches: <b>{parts} mm</b> (total {total:.3f} mm)."
+                ).format(n=len(T_touches), parts=parts, total=float(np.linalg.norm(std)))
             )
         lines.append(html.escape(next_tilt_advice(T_touches)))
         self.advice_label.setText("<br>".join(lines))
@@ -209,7 +220,7 @@ class TrainingPanel(QWidget):
             return
         if session.solution is None:
             self.teaching_label.setText(
-                "Solve the captured poses to compare the residual with the true error."
+                self.tr("Solve the captured poses to compare the residual with the true error.")
             )
             self.teaching_label.setStyleSheet("")
             return
@@ -222,9 +233,11 @@ class TrainingPanel(QWidget):
         if score is None:
             self.score_label.clear()
             return
-        verdict = "PASSED" if score.passed else "FAILED"
+        verdict = self.tr("PASSED") if score.passed else self.tr("FAILED")
         colour = "#2e8b3a" if score.passed else "#b03020"
-        self.score_label.setText(f"Last submit: <b style='color:{colour}'>{verdict}</b>")
+        self.score_label.setText(
+            self.tr("Last submit: {0}").format(f"<b style='color:{colour}'>{verdict}</b>")
+        )
 
     def teaching_text(self) -> str:
         """The residual-vs-truth box as plain text (empty before a solve)."""

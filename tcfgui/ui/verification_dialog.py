@@ -31,16 +31,18 @@ class VerificationDialog(QDialog):
 
     def __init__(self, controller: SessionController, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.setWindowTitle("Verify tool")
+        self.setWindowTitle(self.tr("Verify tool"))
         self.setModal(False)
         self._controller = controller
         self.last_result: VerificationResult | None = None
         self.live: LiveWander | None = None
         layout = QVBoxLayout(self)
         intro = QLabel(
-            "Put the tool tip on the spike with the identified tool, then run the sweep: the "
-            "robot turns ±30° about each tool axis around the identified TCP. A correct tool "
-            "keeps the real tip in place."
+            self.tr(
+                "Put the tool tip on the spike with the identified tool, then run the sweep: the "
+                "robot turns ±30° about each tool axis around the identified TCP. A correct tool "
+                "keeps the real tip in place."
+            )
         )
         intro.setWordWrap(True)
         layout.addWidget(intro)
@@ -50,11 +52,13 @@ class VerificationDialog(QDialog):
         self.summary_label.setWordWrap(True)
         layout.addWidget(self.summary_label)
         row = QHBoxLayout()
-        self.sweep_button = QPushButton("Run sweep")
+        self.sweep_button = QPushButton(self.tr("Run sweep"))
         self.sweep_button.clicked.connect(self.run_sweep)
-        self.live_button = QPushButton("Live")
+        self.live_button = QPushButton(self.tr("Live"))
         self.live_button.setCheckable(True)
-        self.live_button.setToolTip("Record the wander while you rotate with the Cartesian jog")
+        self.live_button.setToolTip(
+            self.tr("Record the wander while you rotate with the Cartesian jog")
+        )
         self.live_button.toggled.connect(self._on_live_toggled)
         row.addWidget(self.sweep_button)
         row.addWidget(self.live_button)
@@ -66,23 +70,33 @@ class VerificationDialog(QDialog):
     def _build_plot(self) -> pg.PlotWidget:
         plot = pg.PlotWidget(background="w")
         item = plot.getPlotItem()
-        item.setLabel("bottom", "rotation about the TCP (°)")
-        item.setLabel("left", "real tip wander (mm)")
+        item.setLabel("bottom", self.tr("rotation about the TCP (°)"))
+        item.setLabel("left", self.tr("real tip wander (mm)"))
         item.showGrid(x=True, y=True, alpha=0.3)
         item.addLegend(offset=(10, 10))
         self.curves = [
-            item.plot([], [], pen=pg.mkPen(colour, width=2), name=f"about tool {axis}")
+            item.plot(
+                [], [], pen=pg.mkPen(colour, width=2), name=self.tr("about tool {0}").format(axis)
+            )
             for axis, colour in zip(AXES, AXIS_COLOURS, strict=True)
         ]
         self.live_curve = item.plot(
-            [], [], pen=None, symbol="o", symbolSize=5, symbolBrush=LIVE_COLOUR, name="live"
+            [],
+            [],
+            pen=None,
+            symbol="o",
+            symbolSize=5,
+            symbolBrush=LIVE_COLOUR,
+            name=self.tr("live"),
         )
         return plot
 
     def _identified_tool(self):
         solution = self._controller.session.solution
         if solution is None:
-            self.summary_label.setText("No identified tool: capture the poses and solve first.")
+            self.summary_label.setText(
+                self.tr("No identified tool: capture the poses and solve first.")
+            )
         return None if solution is None else solution.T_flange_tool
 
     def run_sweep(self) -> VerificationResult | None:
@@ -107,7 +121,7 @@ class VerificationDialog(QDialog):
             self.live = LiveWander(session.cell, session.q)
             self.live.record(session.q)
             self.summary_label.setText(
-                "Live: rotate about the TCP with the Cartesian rotation jog (tool frame)."
+                self.tr("Live: rotate about the TCP with the Cartesian rotation jog (tool frame).")
             )
 
     def _on_controller_joints_changed(self) -> None:
@@ -117,9 +131,15 @@ class VerificationDialog(QDialog):
         angles = np.degrees([s.angle_rad for s in self.live.samples])
         wander = [s.wander_mm for s in self.live.samples]
         self.live_curve.setData(angles, wander)
+        live = self.tr(
+            "Live: turned {angle:.1f}°, tip {wander:.3f} mm from its start "
+            "(at most {worst:.3f} mm), {spike:.3f} mm from the spike. "
+        ).format(
+            angle=np.degrees(sample.angle_rad),
+            wander=sample.wander_mm,
+            worst=self.live.max_wander_mm,
+            spike=sample.spike_distance_mm,
+        )
         self.summary_label.setText(
-            f"Live: turned {np.degrees(sample.angle_rad):.1f}°, tip {sample.wander_mm:.3f} mm from "
-            f"its start (at most {self.live.max_wander_mm:.3f} mm), "
-            f"{sample.spike_distance_mm:.3f} mm from the spike. "
-            + verdict(self.live.max_wander_mm, max(float(angles.max()), 1.0))
+            live + verdict(self.live.max_wander_mm, max(float(angles.max()), 1.0))
         )

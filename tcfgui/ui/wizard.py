@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import html
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QT_TRANSLATE_NOOP, Qt
 from PySide6.QtGui import QUndoStack
 from PySide6.QtWidgets import (
     QComboBox,
@@ -40,8 +40,8 @@ from tcfgui.ui.session_controller import SessionController
 LEVEL_MARKS = {"pending": "○", "ok": "✓", "warning": "!", "problem": "✗"}
 LEVEL_COLOURS = {"pending": "#555555", "ok": "#1a7f37", "warning": "#9a6700", "problem": "#cf222e"}
 PROCEDURE_TITLES = {
-    "seven-point": "Seven-point (4 touches + origin, +X, +Z)",
-    "n-point": "N-point (touches only, TCP)",
+    "seven-point": QT_TRANSLATE_NOOP("ProcedureWizard", "Seven-point (4 touches + origin, +X, +Z)"),
+    "n-point": QT_TRANSLATE_NOOP("ProcedureWizard", "N-point (touches only, TCP)"),
 }
 
 
@@ -67,7 +67,7 @@ class ProcedureWizard(QDialog):
         parent: QWidget | None = None,
     ) -> None:
         super().__init__(parent)
-        self.setWindowTitle("Guided TCP procedure")
+        self.setWindowTitle(self.tr("Guided TCP procedure"))
         self.setModal(False)
         self._controller, self._undo_stack = controller, undo_stack
         self.steps = procedure_steps(procedure, touches)
@@ -86,13 +86,13 @@ class ProcedureWizard(QDialog):
         row = QHBoxLayout()
         self.procedure_combo = QComboBox()
         for name in PROCEDURES:
-            self.procedure_combo.addItem(PROCEDURE_TITLES[name], name)
+            self.procedure_combo.addItem(self.tr(PROCEDURE_TITLES[name]), name)
         self.procedure_combo.setCurrentIndex(PROCEDURES.index(procedure))
         self.touches_spin = QSpinBox()
         self.touches_spin.setRange(MIN_TOUCHES, MAX_TOUCHES)
         self.touches_spin.setValue(max(MIN_TOUCHES, min(MAX_TOUCHES, touches)))
-        self.touches_spin.setPrefix("touches ")
-        self.touches_spin.setToolTip("Number of touches of the n-point procedure")
+        self.touches_spin.setPrefix(self.tr("touches "))
+        self.touches_spin.setToolTip(self.tr("Number of touches of the n-point procedure"))
         row.addWidget(self.procedure_combo, 1)
         row.addWidget(self.touches_spin)
         layout.addLayout(row)
@@ -114,12 +114,14 @@ class ProcedureWizard(QDialog):
 
     def _build_buttons(self) -> QHBoxLayout:
         row = QHBoxLayout()
-        self.capture_button = QPushButton("Capture for this step")
-        self.capture_button.setToolTip("Capture the current joints with this step's role and label")
-        self.redo_button = QPushButton("Redo step")
-        self.redo_button.setToolTip("Remove this step's pose so it can be captured again")
-        self.back_button = QPushButton("Back")
-        self.next_button = QPushButton("Next")
+        self.capture_button = QPushButton(self.tr("Capture for this step"))
+        self.capture_button.setToolTip(
+            self.tr("Capture the current joints with this step's role and label")
+        )
+        self.redo_button = QPushButton(self.tr("Redo step"))
+        self.redo_button.setToolTip(self.tr("Remove this step's pose so it can be captured again"))
+        self.back_button = QPushButton(self.tr("Back"))
+        self.next_button = QPushButton(self.tr("Next"))
         self.capture_button.clicked.connect(self.capture_step)
         self.redo_button.clicked.connect(self.redo_step)
         self.back_button.clicked.connect(lambda: self.go_to_step(self.current - 1))
@@ -195,8 +197,13 @@ class ProcedureWizard(QDialog):
         check = self.checks[self.current]
         step = check.step
         self.title_label.setText(
-            f"<b>Step {self.current + 1} of {len(self.steps)}: {html.escape(step.title)}</b> "
-            f"(pose {step.label}, role {step.role})"
+            self.tr("<b>Step {k} of {n}: {title}</b> (pose {label}, role {role})").format(
+                k=self.current + 1,
+                n=len(self.steps),
+                title=html.escape(step.title),
+                label=html.escape(step.label),
+                role=step.role,
+            )
         )
         self.instruction_label.setText(html.escape(step.instruction))
         colour = LEVEL_COLOURS[check.level]
@@ -211,17 +218,18 @@ class ProcedureWizard(QDialog):
     def _summary(self) -> str:
         done = sum(check.done for check in self.checks)
         if done < len(self.checks):
-            return f"{done} of {len(self.checks)} steps done."
+            return self.tr("{done} of {n} steps done.").format(done=done, n=len(self.checks))
         session = self._controller.session
         if session.solution is not None:
             tcp = ", ".join(f"{v:.3f}" for v in session.solution.position.tcp_mm)
-            return (
-                f"<b>All steps done.</b> Identified TCP ({tcp}) mm, residual RMS "
-                f"{session.solution.position.rms_mm:.3f} mm. Apply the tool and verify it "
-                "(Training ▸ Verify tool…)."
-            )
-        reason = session.solve_error or "press Solve in the results panel"
-        return f"<b>All steps done.</b> No solution yet: {html.escape(str(reason))}"
+            return self.tr(
+                "<b>All steps done.</b> Identified TCP ({tcp}) mm, residual RMS {rms:.3f} mm. "
+                "Apply the tool and verify it (Training ▸ Verify tool…)."
+            ).format(tcp=tcp, rms=session.solution.position.rms_mm)
+        reason = session.solve_error or self.tr("press Solve in the results panel")
+        return self.tr("<b>All steps done.</b> No solution yet: {0}").format(
+            html.escape(str(reason))
+        )
 
 
 def _wrapped() -> QLabel:
