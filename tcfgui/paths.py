@@ -6,6 +6,7 @@ In a wheel they are installed as ``tcfgui/resources``; in a source checkout
 
 from __future__ import annotations
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -23,3 +24,28 @@ def resource_dir() -> Path:
 def resource_path(*parts: str) -> Path:
     """Return ``resource_dir() / parts...`` (not checked for existence)."""
     return resource_dir().joinpath(*parts)
+
+
+def builtin_names(kind: str) -> list[str]:
+    """Names (file stems, sorted) of the shipped ``resources/<kind>/*.json`` files."""
+    return sorted(p.stem for p in resource_path(kind).glob("*.json"))
+
+
+def builtin_or_path(name_or_path: str | os.PathLike, kind: str, error: type[Exception]) -> Path:
+    """The file for a built-in name of ``kind`` (``robots``, ``tools``, ``exercises``) or a path.
+
+    A string without a folder separator or ``.json`` ending is a built-in name; an unknown
+    one raises ``error`` listing the built-in names.
+    """
+    text = os.fspath(name_or_path)
+    looks_like_path = text.endswith(".json") or "/" in text or os.sep in text
+    if not isinstance(name_or_path, str) or looks_like_path:
+        return Path(text)
+    path = resource_path(kind, f"{text}.json")
+    if not path.is_file():
+        noun = kind.rstrip("s")
+        raise error(
+            f"unknown {noun} {text!r}: built-in {kind} are {', '.join(builtin_names(kind))} "
+            f"(or give the path of a {noun} JSON file)"
+        )
+    return path

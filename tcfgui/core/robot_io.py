@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,7 +18,7 @@ from tcfgui.core.dh import CONVENTIONS, N_JOINTS, Joint, Robot
 from tcfgui.core.errors import RobotFileError
 from tcfgui.core.fileio import check_finite_number, read_json_file
 from tcfgui.core.transforms import orthonormality_error
-from tcfgui.paths import resource_path
+from tcfgui.paths import builtin_names, builtin_or_path
 
 LENGTH_UNITS = {"mm": 1.0, "m": 1000.0}
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
@@ -33,7 +32,7 @@ RIGID_TOLERANCE = 1e-6
 
 def builtin_robot_names() -> list[str]:
     """Names of the robots shipped in ``resources/robots`` (sorted)."""
-    return sorted(p.stem for p in resource_path("robots").glob("*.json"))
+    return builtin_names("robots")
 
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:
@@ -46,17 +45,7 @@ def load_robot(name_or_path: str | os.PathLike) -> Robot:
     RobotFileError
         Unknown name (the message lists the built-in names), unreadable file or invalid content.
     """
-    text = os.fspath(name_or_path)
-    if isinstance(name_or_path, str) and not _looks_like_path(text):
-        path = resource_path("robots", f"{text}.json")
-        if not path.is_file():
-            names = ", ".join(builtin_robot_names())
-            raise RobotFileError(
-                f"unknown robot {text!r}: built-in robots are {names} "
-                "(or give the path of a robot JSON file)"
-            )
-    else:
-        path = Path(text)
+    path = builtin_or_path(name_or_path, "robots", RobotFileError)
     return robot_from_dict(read_json_file(path, RobotFileError), str(path))
 
 
@@ -235,10 +224,6 @@ def _choice(doc: dict, key: str, options: tuple[str, ...], where: str) -> str:
     if doc[key] not in options:
         raise RobotFileError(f"{where}: {key}: expected {expected}, got {_kind(doc[key])}")
     return doc[key]
-
-
-def _looks_like_path(text: str) -> bool:
-    return text.endswith(".json") or "/" in text or os.sep in text
 
 
 def _kind(value: Any) -> str:

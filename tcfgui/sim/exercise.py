@@ -32,7 +32,7 @@ from tcfgui.core.errors import InputError
 from tcfgui.core.fileio import check_finite_number, read_json_file
 from tcfgui.core.robot_io import load_robot
 from tcfgui.core.transforms import nearest_rotation, orthonormality_error
-from tcfgui.paths import resource_path
+from tcfgui.paths import builtin_names, builtin_or_path
 from tcfgui.sim.cell import Cell, make_cell
 from tcfgui.sim.error_models import ErrorModel
 from tcfgui.sim.tools import load_tool
@@ -146,7 +146,7 @@ class Exercise:
 
 def builtin_exercise_names() -> list[str]:
     """Names of the exercises shipped in ``resources/exercises`` (sorted)."""
-    return sorted(p.stem for p in resource_path("exercises").glob("*.json"))
+    return builtin_names("exercises")
 
 
 def load_exercise(name_or_path: str | os.PathLike) -> Exercise:
@@ -160,17 +160,7 @@ def load_exercise(name_or_path: str | os.PathLike) -> Exercise:
         Unknown name (the message lists the built-in ones), unreadable file, invalid content,
         or a robot or tool the exercise names that cannot be loaded.
     """
-    text = os.fspath(name_or_path)
-    if isinstance(name_or_path, str) and "/" not in text and not text.endswith(".json"):
-        path = resource_path("exercises", f"{text}.json")
-        if not path.is_file():
-            names = ", ".join(builtin_exercise_names())
-            raise ExerciseFileError(
-                f"unknown exercise {text!r}: built-in exercises are {names} "
-                "(or give the path of an exercise JSON file)"
-            )
-    else:
-        path = Path(text)
+    path = builtin_or_path(name_or_path, "exercises", ExerciseFileError)
     return exercise_from_dict(read_json_file(path, ExerciseFileError), str(path))
 
 

@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +23,7 @@ from scipy.spatial.transform import Rotation
 from tcfgui.core.errors import InputError
 from tcfgui.core.fileio import check_finite_number, read_json_file
 from tcfgui.core.transforms import transform_from_rotation_translation
-from tcfgui.paths import resource_path
+from tcfgui.paths import builtin_names, builtin_or_path
 from tcfgui.sim.scene import BoxPart, PolylinePart, ToolGeometry
 
 FORMAT = "tcfgui-tool"
@@ -82,7 +81,7 @@ class Tool:
 
 def builtin_tool_names() -> list[str]:
     """Names of the tools shipped in ``resources/tools`` (sorted)."""
-    return sorted(p.stem for p in resource_path("tools").glob("*.json"))
+    return builtin_names("tools")
 
 
 def load_tool(name_or_path: str | os.PathLike) -> Tool:
@@ -95,17 +94,7 @@ def load_tool(name_or_path: str | os.PathLike) -> Tool:
     ToolFileError
         Unknown name (the message lists the built-in tools), unreadable file or invalid content.
     """
-    text = os.fspath(name_or_path)
-    if isinstance(name_or_path, str) and not (text.endswith(".json") or "/" in text):
-        path = resource_path("tools", f"{text}.json")
-        if not path.is_file():
-            names = ", ".join(builtin_tool_names())
-            raise ToolFileError(
-                f"unknown tool {text!r}: built-in tools are {names} "
-                "(or give the path of a tool JSON file)"
-            )
-    else:
-        path = Path(text)
+    path = builtin_or_path(name_or_path, "tools", ToolFileError)
     return tool_from_dict(read_json_file(path, ToolFileError), str(path))
 
 
