@@ -20,7 +20,7 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt
+from PySide6.QtCore import QT_TRANSLATE_NOOP, QCoreApplication, QSettings, Qt
 from PySide6.QtGui import QAction, QKeySequence, QUndoStack
 from PySide6.QtWidgets import (
     QComboBox,
@@ -38,7 +38,7 @@ from PySide6.QtWidgets import (
 from tcfgui.core.errors import InputError, TcfguiError
 from tcfgui.core.exports import pose_in_vendor_convention
 from tcfgui.core.robot_io import builtin_robot_names, load_robot
-from tcfgui.ui import training_actions
+from tcfgui.ui import i18n, training_actions
 from tcfgui.ui.exercise_dialog import ExerciseDialog
 from tcfgui.ui.export_dialog import ExportDialog
 from tcfgui.ui.jog_panel import JogPanel
@@ -49,8 +49,16 @@ from tcfgui.ui.score_dialog import ScoreDialog
 from tcfgui.ui.session_controller import SessionController
 from tcfgui.ui.training_panel import ExerciseInfoPanel, TrainingPanel
 
-POSESET_FILTER = "Pose sets (*.tcfposes.json *.json);;All files (*)"
-ROBOT_FILTER = "Robot files (*.json);;All files (*)"
+POSESET_FILTER = QT_TRANSLATE_NOOP(
+    "MainWindow", "Pose sets (*.tcfposes.json *.json);;All files (*)"
+)
+ROBOT_FILTER = QT_TRANSLATE_NOOP("MainWindow", "Robot files (*.json);;All files (*)")
+VIEW_TITLES = {
+    "iso": QT_TRANSLATE_NOOP("MainWindow", "Iso"),
+    "front": QT_TRANSLATE_NOOP("MainWindow", "Front"),
+    "top": QT_TRANSLATE_NOOP("MainWindow", "Top"),
+    "side": QT_TRANSLATE_NOOP("MainWindow", "Side"),
+}
 RECENT_KEY, MAX_RECENT = "recent_files", 8
 MAGNIFICATIONS = (1, 10, 100, 1000, 10000)
 DEFAULT_SIZE = (1500, 950)
@@ -91,6 +99,7 @@ class MainWindow(QMainWindow):
         self._build_status_line()
         self._build_menus()
         training_actions.install(self)
+        i18n.install_language_menu(self, self.settings)
         self._connect()
         self._on_controller_session_replaced()
         self._on_controller_exercise_changed()
@@ -114,8 +123,8 @@ class MainWindow(QMainWindow):
         jog_scroll.setWidgetResizable(True)
         jog_scroll.setMinimumWidth(self.jog_panel.sizeHint().width() + 20)
         right = QSplitter(Qt.Orientation.Vertical)
-        right.addWidget(_titled("Captured poses", self.pose_panel))
-        right.addWidget(_titled("Identified tool", self.results_panel))
+        right.addWidget(_titled(self.tr("Captured poses"), self.pose_panel))
+        right.addWidget(_titled(self.tr("Identified tool"), self.results_panel))
         right.setSizes([380, 520])
         left = QSplitter(Qt.Orientation.Vertical)
         left.addWidget(jog_scroll)
@@ -145,24 +154,27 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(central)
 
     def _build_view_area(self) -> QWidget:
-        bar = QToolBar("View")
-        bar.addWidget(QLabel(" View "))
+        bar = QToolBar(self.tr("View"))
+        bar.addWidget(QLabel(" " + self.tr("View") + " "))
         for name in ("iso", "front", "top", "side"):
-            action = bar.addAction(name.capitalize())
-            action.setToolTip(f"Look at the cell from the {name} view")
+            title = self.tr(VIEW_TITLES[name])
+            action = bar.addAction(title)
+            action.setToolTip(self.tr("Look at the cell from the {0} view").format(title))
             action.triggered.connect(lambda _=False, n=name: self.scene.set_view_preset(n))
         bar.addSeparator()
-        focus = bar.addAction("Focus on spike")
-        focus.setToolTip("Close-up of the spike tip for touching (Ctrl+F)")
+        focus = bar.addAction(self.tr("Focus on spike"))
+        focus.setToolTip(self.tr("Close-up of the spike tip for touching (Ctrl+F)"))
         focus.setShortcut(QKeySequence("Ctrl+F"))
         focus.triggered.connect(self.scene.focus_on_spike)
         bar.addSeparator()
-        bar.addWidget(QLabel(" Residuals × "))
+        bar.addWidget(QLabel(" " + self.tr("Residuals ×") + " "))
         self.magnification = QComboBox()
         for factor in MAGNIFICATIONS:
             self.magnification.addItem(f"{factor}", factor)
         self.magnification.setCurrentIndex(MAGNIFICATIONS.index(100))
-        self.magnification.setToolTip("Magnification of the residual vectors drawn at each touch")
+        self.magnification.setToolTip(
+            self.tr("Magnification of the residual vectors drawn at each touch")
+        )
         self.magnification.currentIndexChanged.connect(
             lambda: self.scene.set_residual_magnification(float(self.magnification.currentData()))
         )
@@ -179,10 +191,12 @@ class MainWindow(QMainWindow):
     def _build_status_line(self) -> None:
         self.status_labels = {key: QLabel() for key in ("tcp", "tool", "singularity", "spike")}
         tips = {
-            "tcp": "Active TCP in the base frame (robot's convention)",
-            "tool": "Active tool and jog frame",
-            "singularity": "Singularity measure (smallest scaled singular value; 0 = singular)",
-            "spike": "Distance from the real tool tip to the spike tip",
+            "tcp": self.tr("Active TCP in the base frame (robot's convention)"),
+            "tool": self.tr("Active tool and jog frame"),
+            "singularity": self.tr(
+                "Singularity measure (smallest scaled singular value; 0 = singular)"
+            ),
+            "spike": self.tr("Distance from the real tool tip to the spike tip"),
         }
         bar = self.statusBar()
         for key, label in self.status_labels.items():
@@ -191,42 +205,52 @@ class MainWindow(QMainWindow):
 
     def _build_menus(self) -> None:
         self.actions: dict[str, QAction] = {}
-        menu = self.menuBar().addMenu("&File")
-        self._add_action(menu, "new", "&New", self.new_file, QKeySequence.StandardKey.New)
+        menu = self.menuBar().addMenu(self.tr("&File"))
+        self._add_action(menu, "new", self.tr("&New"), self.new_file, QKeySequence.StandardKey.New)
         self._add_action(
-            menu, "open", "&Open…", self.open_file_dialog, QKeySequence.StandardKey.Open
+            menu, "open", self.tr("&Open…"), self.open_file_dialog, QKeySequence.StandardKey.Open
         )
-        self.recent_menu = menu.addMenu("Open &Recent")
-        self._add_action(menu, "save", "&Save", self.save_file, QKeySequence.StandardKey.Save)
+        self.recent_menu = menu.addMenu(self.tr("Open &Recent"))
         self._add_action(
-            menu, "save_as", "Save &As…", self.save_file_as, QKeySequence.StandardKey.SaveAs
+            menu, "save", self.tr("&Save"), self.save_file, QKeySequence.StandardKey.Save
+        )
+        self._add_action(
+            menu,
+            "save_as",
+            self.tr("Save &As…"),
+            self.save_file_as,
+            QKeySequence.StandardKey.SaveAs,
         )
         menu.addSeparator()
-        self._add_action(menu, "export", "E&xport tool…", self.open_export_dialog)
+        self._add_action(menu, "export", self.tr("E&xport tool…"), self.open_export_dialog)
         menu.addSeparator()
-        self._add_action(menu, "quit", "&Quit", self.close, QKeySequence.StandardKey.Quit)
-        edit = self.menuBar().addMenu("&Edit")
-        self.undo_action = self.undo_stack.createUndoAction(self, "&Undo")
+        self._add_action(menu, "quit", self.tr("&Quit"), self.close, QKeySequence.StandardKey.Quit)
+        edit = self.menuBar().addMenu(self.tr("&Edit"))
+        self.undo_action = self.undo_stack.createUndoAction(self, self.tr("&Undo"))
         self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
-        self.redo_action = self.undo_stack.createRedoAction(self, "&Redo")
+        self.redo_action = self.undo_stack.createRedoAction(self, self.tr("&Redo"))
         self.redo_action.setShortcut(QKeySequence.StandardKey.Redo)
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
-        robots = self.menuBar().addMenu("&Robot")
+        robots = self.menuBar().addMenu(self.tr("&Robot"))
         for name in builtin_robot_names():
             robots.addAction(name).triggered.connect(lambda _=False, n=name: self.choose_robot(n))
         robots.addSeparator()
-        self._add_action(robots, "robot_file", "From robot &file…", self.choose_robot_file)
-        view = self.menuBar().addMenu("&View")
+        self._add_action(robots, "robot_file", self.tr("From robot &file…"), self.choose_robot_file)
+        view = self.menuBar().addMenu(self.tr("&View"))
         for name in ("iso", "front", "top", "side"):
-            view.addAction(f"{name.capitalize()} view").triggered.connect(
-                lambda _=False, n=name: self.scene.set_view_preset(n)
-            )
-        view.addAction("Focus on spike").triggered.connect(self.scene.focus_on_spike)
-        exercise = self.menuBar().addMenu("E&xercise")
-        self._add_action(exercise, "start_exercise", "&Start exercise…", self.start_exercise_dialog)
-        self._add_action(exercise, "submit", "S&ubmit for scoring", self.submit_exercise)
-        self._add_action(exercise, "leave_exercise", "&Leave exercise", self.leave_exercise)
+            view.addAction(
+                self.tr("{0} view").format(self.tr(VIEW_TITLES[name]))
+            ).triggered.connect(lambda _=False, n=name: self.scene.set_view_preset(n))
+        view.addAction(self.tr("Focus on spike")).triggered.connect(self.scene.focus_on_spike)
+        exercise = self.menuBar().addMenu(self.tr("E&xercise"))
+        self._add_action(
+            exercise, "start_exercise", self.tr("&Start exercise…"), self.start_exercise_dialog
+        )
+        self._add_action(exercise, "submit", self.tr("S&ubmit for scoring"), self.submit_exercise)
+        self._add_action(
+            exercise, "leave_exercise", self.tr("&Leave exercise"), self.leave_exercise
+        )
         self._refresh_recent_menu()
 
     def _add_action(self, menu, key: str, text: str, slot, shortcut=None) -> QAction:
@@ -288,16 +312,20 @@ class MainWindow(QMainWindow):
         parts = pose_in_vendor_convention(session.T_base_tcp(), vendor)
         xyz = "  ".join(f"{n} {v:.3f}" for n, v, _u in parts[:3])
         rot = "  ".join(f"{n} {v:.3f}{'°' if u == 'deg' else ''}" for n, v, u in parts[3:])
-        self.status_labels["tcp"].setText(f"TCP (base, mm): {xyz}   {rot}")
-        self.status_labels["tool"].setText(f"Tool: {session.tool_name}  Frame: {session.jog_frame}")
-        self.status_labels["singularity"].setText(f"Singularity {session.singularity():.3f}")
+        self.status_labels["tcp"].setText(self.tr("TCP (base, mm): {0}   {1}").format(xyz, rot))
+        self.status_labels["tool"].setText(
+            self.tr("Tool: {0}  Frame: {1}").format(session.tool_name, session.jog_frame)
+        )
+        self.status_labels["singularity"].setText(
+            self.tr("Singularity {0:.3f}").format(session.singularity())
+        )
         self.status_labels["spike"].setText(_spike_text(session))
 
     def _update_title(self) -> None:
         session = self.controller.session
-        name = session.path.name if session.path is not None else "untitled"
+        name = session.path.name if session.path is not None else self.tr("untitled")
         exercise = self.controller.exercise
-        prefix = "" if exercise is None else f"Exercise: {exercise.title} — "
+        prefix = "" if exercise is None else self.tr("Exercise: {0} — ").format(exercise.title)
         self.setWindowTitle(f"tcfgui — {prefix}{name}[*]")
         self.setWindowModified(session.dirty)
 
@@ -309,11 +337,18 @@ class MainWindow(QMainWindow):
         self.actions["submit"].setEnabled(exercise is not None)
         self.actions["leave_exercise"].setEnabled(exercise is not None)
         if exercise is not None:
-            trainee = self.controller.trainee or "(no name yet)"
+            trainee = self.controller.trainee or self.tr("(no name yet)")
             self.banner.setText(
-                f"<b>Exercise: {html.escape(exercise.title)}</b> — {exercise.level} — "
-                f"robot {html.escape(exercise.robot)}, tool {html.escape(exercise.tool)} "
-                f"(true frame hidden) — trainee {html.escape(trainee)}"
+                self.tr(
+                    "<b>Exercise: {title}</b> — {level} — robot {robot}, tool {tool} "
+                    "(true frame hidden) — trainee {trainee}"
+                ).format(
+                    title=html.escape(exercise.title),
+                    level=html.escape(exercise.level),
+                    robot=html.escape(exercise.robot),
+                    tool=html.escape(exercise.tool),
+                    trainee=html.escape(trainee),
+                )
             )
         self._update_title()
         self._update_status_line()
@@ -337,13 +372,15 @@ class MainWindow(QMainWindow):
         """Exercise ▸ Submit: score the poses, show the score dialog, return the Score."""
         if self.exercise is None:
             QMessageBox.information(
-                self, "No exercise", "Start an exercise first: Exercise ▸ Start exercise…"
+                self,
+                self.tr("No exercise"),
+                self.tr("Start an exercise first: Exercise ▸ Start exercise…"),
             )
             return None
         try:
             score = self.controller.submit()
         except TcfguiError as err:
-            QMessageBox.critical(self, "Cannot score the poses", str(err))
+            QMessageBox.critical(self, self.tr("Cannot score the poses"), str(err))
             return None
         solution = self.controller.session.solution
         identified = None if solution is None else solution.T_flange_tool[:3, 3]
@@ -353,8 +390,8 @@ class MainWindow(QMainWindow):
             score, self.exercise, identified, self.exercise.T_flange_tool_truth[:3, 3], self
         )
         self.score_dialog.open()
-        verdict = "passed" if score.passed else "failed"
-        self.statusBar().showMessage(f"Submitted: {verdict}", 8000)
+        verdict = self.tr("Submitted: passed") if score.passed else self.tr("Submitted: failed")
+        self.statusBar().showMessage(verdict, 8000)
         return score
 
     def leave_exercise(self) -> None:
@@ -369,8 +406,8 @@ class MainWindow(QMainWindow):
             return True
         answer = QMessageBox.question(
             self,
-            "Unsaved changes",
-            "The captured poses have unsaved changes. Save them first?",
+            self.tr("Unsaved changes"),
+            self.tr("The captured poses have unsaved changes. Save them first?"),
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
@@ -389,7 +426,7 @@ class MainWindow(QMainWindow):
         if not self.maybe_save():
             return
         path, _ = QFileDialog.getOpenFileName(
-            self, "Open pose set", self._start_dir(), POSESET_FILTER
+            self, self.tr("Open pose set"), self._start_dir(), self.tr(POSESET_FILTER)
         )
         if path:
             self.open_file(path, ask=False)
@@ -401,7 +438,7 @@ class MainWindow(QMainWindow):
         try:
             self.controller.open(path)
         except InputError as err:
-            QMessageBox.critical(self, "Cannot open pose set", str(err))
+            QMessageBox.critical(self, self.tr("Cannot open pose set"), str(err))
             return False
         self.remember_file(path)
         return True
@@ -414,7 +451,7 @@ class MainWindow(QMainWindow):
     def save_file_as(self) -> bool:
         """File ▸ Save As…; True when saved."""
         path, _ = QFileDialog.getSaveFileName(
-            self, "Save pose set", self._start_dir(), POSESET_FILTER
+            self, self.tr("Save pose set"), self._start_dir(), self.tr(POSESET_FILTER)
         )
         if not path:
             return False
@@ -426,10 +463,10 @@ class MainWindow(QMainWindow):
         try:
             self.controller.save(path)
         except (OSError, InputError) as err:
-            QMessageBox.critical(self, "Cannot save pose set", f"{path}: {err}")
+            QMessageBox.critical(self, self.tr("Cannot save pose set"), f"{path}: {err}")
             return False
         self.remember_file(path)
-        self.statusBar().showMessage(f"Saved {path}", 5000)
+        self.statusBar().showMessage(self.tr("Saved {0}").format(path), 5000)
         return True
 
     def _start_dir(self) -> str:
@@ -464,14 +501,16 @@ class MainWindow(QMainWindow):
         try:
             robot = load_robot(name_or_path)
         except InputError as err:
-            QMessageBox.critical(self, "Cannot load robot", str(err))
+            QMessageBox.critical(self, self.tr("Cannot load robot"), str(err))
             return
         if self.maybe_save():
             self.controller.new_session(self.controller.session.cell.with_robot(robot))
 
     def choose_robot_file(self) -> None:
         """Robot ▸ From robot file…"""
-        path, _ = QFileDialog.getOpenFileName(self, "Open robot file", "", ROBOT_FILTER)
+        path, _ = QFileDialog.getOpenFileName(
+            self, self.tr("Open robot file"), "", self.tr(ROBOT_FILTER)
+        )
         if path:
             self.choose_robot(path)
 
@@ -480,7 +519,9 @@ class MainWindow(QMainWindow):
         solution = self.controller.session.solution
         if solution is None:
             QMessageBox.information(
-                self, "Nothing to export", "Solve a pose set first: there is no identified tool."
+                self,
+                self.tr("Nothing to export"),
+                self.tr("Solve a pose set first: there is no identified tool."),
             )
             return
         dialog = ExportDialog(solution.T_flange_tool, self.controller.session.robot.vendor, self)
@@ -497,9 +538,12 @@ def _spike_text(session) -> str:
     """Status-line contact text: the distance, or only contact / no contact when hidden."""
     cell = session.cell
     distance = session.tip_distance()
+    tr = QCoreApplication.translate
     if getattr(cell, "distance_shown", True):
-        return f"Tip → spike {distance:.3f} mm"
-    return "Tip → spike: " + ("contact" if distance <= cell.contact_threshold_mm else "no contact")
+        return tr("MainWindow", "Tip → spike {0:.3f} mm").format(distance)
+    if distance <= cell.contact_threshold_mm:
+        return tr("MainWindow", "Tip → spike: contact")
+    return tr("MainWindow", "Tip → spike: no contact")
 
 
 def _titled(title: str, widget: QWidget) -> QWidget:
