@@ -151,32 +151,41 @@ def _item(name: str, exercise: Exercise | None, error: str) -> QListWidgetItem:
 def exercise_html(exercise: Exercise) -> str:
     """The exercise as the trainee may read it: no true tool frame."""
     tol = exercise.tolerances
-    tr = QCoreApplication.translate
-    limits = [tr("ExerciseDialog", "TCP position within {0:g} mm").format(tol.position_mm)]
+    limits = [
+        QCoreApplication.translate("ExerciseDialog", "TCP position within {0:g} mm").format(
+            tol.position_mm
+        )
+    ]
     if tol.orientation_deg is not None:
-        limits.append(tr("ExerciseDialog", "orientation within {0:g}°").format(tol.orientation_deg))
-    limits.append(tr("ExerciseDialog", "at least {0} touches").format(tol.min_touches))
+        limits.append(
+            QCoreApplication.translate("ExerciseDialog", "orientation within {0:g}°").format(
+                tol.orientation_deg
+            )
+        )
+    limits.append(
+        QCoreApplication.translate("ExerciseDialog", "at least {0} touches").format(tol.min_touches)
+    )
     errors = exercise.error_model.describe() or [
-        tr("ExerciseDialog", "no error model: exact robot and encoders")
+        QCoreApplication.translate("ExerciseDialog", "no error model: exact robot and encoders")
     ]
     distance = (
-        tr("ExerciseDialog", "shown")
+        QCoreApplication.translate("ExerciseDialog", "shown")
         if exercise.distance_shown
-        else tr("ExerciseDialog", "hidden (only contact / no contact)")
+        else QCoreApplication.translate("ExerciseDialog", "hidden (only contact / no contact)")
     )
     facts = [
-        (tr("ExerciseDialog", "Level"), exercise.level),
-        (tr("ExerciseDialog", "Robot"), exercise.robot),
-        (tr("ExerciseDialog", "Tool"), exercise.tool),
-        (tr("ExerciseDialog", "Procedure"), exercise.procedure),
-        (tr("ExerciseDialog", "Tip-to-spike distance"), distance),
-        (tr("ExerciseDialog", "To pass"), "; ".join(limits)),
+        (QCoreApplication.translate("ExerciseDialog", "Level"), exercise.level),
+        (QCoreApplication.translate("ExerciseDialog", "Robot"), exercise.robot),
+        (QCoreApplication.translate("ExerciseDialog", "Tool"), exercise.tool),
+        (QCoreApplication.translate("ExerciseDialog", "Procedure"), exercise.procedure),
+        (QCoreApplication.translate("ExerciseDialog", "Tip-to-spike distance"), distance),
+        (QCoreApplication.translate("ExerciseDialog", "To pass"), "; ".join(limits)),
     ]
     rows = "".join(
         f"<tr><td><b>{html.escape(k)}</b></td><td>{html.escape(v)}</td></tr>" for k, v in facts
     )
     error_items = "".join(f"<li>{html.escape(line)}</li>" for line in errors)
-    errors_title = html.escape(tr("ExerciseDialog", "Errors in this cell"))
+    errors_title = html.escape(QCoreApplication.translate("ExerciseDialog", "Errors in this cell"))
     return (
         f"<h3>{html.escape(exercise.title)}</h3>"
         f"<p>{html.escape(exercise.instructions)}</p>"

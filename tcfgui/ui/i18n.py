@@ -126,15 +126,16 @@ def install_language_menu(window, settings: QSettings) -> QMenu:
     start, so a message offers to restart tcfgui now (closing asks about unsaved poses first).
     The actions are kept on ``window.language_actions`` keyed by :data:`LANGUAGES`.
     """
-    tr = QCoreApplication.translate
-    settings_menu = window.menuBar().addMenu(tr("LanguageMenu", "&Settings"))
-    menu = settings_menu.addMenu(tr("LanguageMenu", "&Language"))
+    settings_menu = window.menuBar().addMenu(
+        QCoreApplication.translate("LanguageMenu", "&Settings")
+    )
+    menu = settings_menu.addMenu(QCoreApplication.translate("LanguageMenu", "&Language"))
     group = QActionGroup(menu)
     window.language_actions = {}
     current = stored_language(settings)
     for language in LANGUAGES:
         if language == "system":
-            text = tr("LanguageMenu", "System default")
+            text = QCoreApplication.translate("LanguageMenu", "System default")
         else:
             text = LANGUAGE_NAMES[language]
         action = menu.addAction(text)
@@ -165,11 +166,10 @@ def choose_language(window, settings: QSettings, language: str, ask: bool = True
 
 
 def _ask_restart(window) -> bool:
-    tr = QCoreApplication.translate
     answer = QMessageBox.question(
         window,
-        tr("LanguageMenu", "Language"),
-        tr(
+        QCoreApplication.translate("LanguageMenu", "Language"),
+        QCoreApplication.translate(
             "LanguageMenu",
             "New dialogs use the new language now; the main window changes when tcfgui "
             "starts again. Restart tcfgui now?",

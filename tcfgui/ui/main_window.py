@@ -538,12 +538,11 @@ def _spike_text(session) -> str:
     """Status-line contact text: the distance, or only contact / no contact when hidden."""
     cell = session.cell
     distance = session.tip_distance()
-    tr = QCoreApplication.translate
     if getattr(cell, "distance_shown", True):
-        return tr("MainWindow", "Tip → spike {0:.3f} mm").format(distance)
+        return QCoreApplication.translate("MainWindow", "Tip → spike {0:.3f} mm").format(distance)
     if distance <= cell.contact_threshold_mm:
-        return tr("MainWindow", "Tip → spike: contact")
-    return tr("MainWindow", "Tip → spike: no contact")
+        return QCoreApplication.translate("MainWindow", "Tip → spike: contact")
+    return QCoreApplication.translate("MainWindow", "Tip → spike: no contact")
 
 
 def _titled(title: str, widget: QWidget) -> QWidget:

@@ -59,11 +59,10 @@ class MovePoseCommand(QUndoCommand):
 
     def __init__(self, controller: SessionController, index: int, new_index: int):
         label = controller.session.poses[index].label
-        tr = QCoreApplication.translate
         text = (
-            tr("PoseCommands", "Move {0} up")
+            QCoreApplication.translate("PoseCommands", "Move {0} up")
             if new_index < index
-            else tr("PoseCommands", "Move {0} down")
+            else QCoreApplication.translate("PoseCommands", "Move {0} down")
         )
         super().__init__(text.format(label))
 

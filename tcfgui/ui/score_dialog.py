@@ -85,11 +85,10 @@ class ScoreDialog(QDialog):
 
 def _rows(score, tolerances) -> list[tuple[str, str, str]]:
     """``(key, title, text)`` for each figure, with the tolerance it is held against."""
-    tr = QCoreApplication.translate
     rows = [
         (
             "position",
-            tr("ScoreDialog", "Position error"),
+            QCoreApplication.translate("ScoreDialog", "Position error"),
             _figure(score.position_error_mm, "mm", tolerances.position_mm),
         )
     ]
@@ -97,27 +96,42 @@ def _rows(score, tolerances) -> list[tuple[str, str, str]]:
         rows.append(
             (
                 "orientation",
-                tr("ScoreDialog", "Orientation error"),
+                QCoreApplication.translate("ScoreDialog", "Orientation error"),
                 _figure(score.orientation_error_deg, "°", tolerances.orientation_deg),
             )
         )
     rows += [
         (
             "touches",
-            tr("ScoreDialog", "Touches"),
-            tr("ScoreDialog", "{0} (at least {1})").format(score.touches, tolerances.min_touches),
+            QCoreApplication.translate("ScoreDialog", "Touches"),
+            QCoreApplication.translate("ScoreDialog", "{0} (at least {1})").format(
+                score.touches, tolerances.min_touches
+            ),
         ),
-        ("spread", tr("ScoreDialog", "Orientation spread"), f"{score.spread_deg:.1f}°"),
-        ("residual", tr("ScoreDialog", "Residual RMS"), _figure(score.residual_rms_mm, "mm", None)),
+        (
+            "spread",
+            QCoreApplication.translate("ScoreDialog", "Orientation spread"),
+            f"{score.spread_deg:.1f}°",
+        ),
+        (
+            "residual",
+            QCoreApplication.translate("ScoreDialog", "Residual RMS"),
+            _figure(score.residual_rms_mm, "mm", None),
+        ),
     ]
     return rows
 
 
 def _figure(value, unit: str, tolerance) -> str:
     space = "" if unit == "°" else " "
-    tr = QCoreApplication.translate
-    text = tr("ScoreDialog", "not identified") if value is None else f"{value:.3f}{space}{unit}"
+    text = (
+        QCoreApplication.translate("ScoreDialog", "not identified")
+        if value is None
+        else f"{value:.3f}{space}{unit}"
+    )
     if tolerance is not None:
-        text += tr("ScoreDialog", " (tolerance {0:g}{1}{2})").format(tolerance, space, unit)
+        text += QCoreApplication.translate("ScoreDialog", " (tolerance {0:g}{1}{2})").format(
+            tolerance, space, unit
+        )
 
     return text

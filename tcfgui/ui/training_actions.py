@@ -24,17 +24,16 @@ def install(window) -> QMenu:
     identified tool), Export report… (a PDF). The dialogs are kept on ``window`` as
     ``training_dialogs`` so that a second click raises the open one.
     """
-    tr = QCoreApplication.translate
-    menu = window.menuBar().addMenu(tr("TrainingMenu", "&Training"))
+    menu = window.menuBar().addMenu(QCoreApplication.translate("TrainingMenu", "&Training"))
     window.training_dialogs = {}
-    menu.addAction(tr("TrainingMenu", "&Guided procedure…")).triggered.connect(
-        lambda _=False: open_wizard(window)
-    )
-    menu.addAction(tr("TrainingMenu", "&Verify tool…")).triggered.connect(
+    menu.addAction(
+        QCoreApplication.translate("TrainingMenu", "&Guided procedure…")
+    ).triggered.connect(lambda _=False: open_wizard(window))
+    menu.addAction(QCoreApplication.translate("TrainingMenu", "&Verify tool…")).triggered.connect(
         lambda _=False: open_verification(window)
     )
     menu.addSeparator()
-    menu.addAction(tr("TrainingMenu", "Export &report…")).triggered.connect(
+    menu.addAction(QCoreApplication.translate("TrainingMenu", "Export &report…")).triggered.connect(
         lambda _=False: export_report(window)
     )
     return menu
