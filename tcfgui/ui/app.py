@@ -18,6 +18,7 @@ from PySide6.QtWidgets import QApplication
 
 from tcfgui.core.errors import InputError
 from tcfgui.ui.autosave import Autosave, offer_recovery
+from tcfgui.ui.i18n import install_translator
 from tcfgui.ui.main_window import MainWindow
 from tcfgui.ui.session_controller import SessionController
 
@@ -39,6 +40,8 @@ def application() -> QApplication:
 def run_gui(file: str | None = None, screenshot: str | None = None) -> int:
     """Run the pendant; return the process exit code (0, or 2 when FILE is invalid)."""
     app = application()
+    settings = QSettings("tcfgui", "tcfgui")
+    install_translator(app, settings=settings)
     controller = SessionController()
     if file is not None:
         try:
@@ -46,7 +49,8 @@ def run_gui(file: str | None = None, screenshot: str | None = None) -> int:
         except InputError as err:
             print(f"error: {err}", file=sys.stderr)
             return EXIT_INPUT
-    window = MainWindow(controller, settings=QSettings("tcfgui", "tcfgui"))
+    window = MainWindow(controller, settings=settings)
+
     window.show()
     if screenshot is None:
         if file is not None:
