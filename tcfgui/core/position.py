@@ -73,6 +73,11 @@ REJECTION_PROBABILITY = 1e-3
 INLIER_MIN_THRESHOLD_MM = 0.05
 #: Leave-one-out shifts neglect leverages below this bound (relative error of the shift).
 LEVERAGE_NEGLIGIBLE = 1e-3
+#: Smallest eigenvalue of a three-pose subset's normal matrix for the robust search: repeated
+#: captures of one pose (nearly one orientation) cannot define a candidate fit.
+SUBSET_MIN_EIGENVALUE = 1e-6
+#: Smallest accepted ratio of the pivot normal matrix's eigenvalues (else degenerate).
+PIVOT_MIN_EIGEN_RATIO = 1e-12
 #: RMS residual above which a warning is given (mm).
 WARN_RMS_MM = 1.0
 #: Leave-one-out TCP shift above which a warning is given (mm).
@@ -256,6 +261,14 @@ def _fit_pivot(R: FloatArray, e: FloatArray) -> _Fit:
     C = (R - Rm).reshape(3 * n, 3)
     b = (e - em).reshape(3 * n)  # the centred system is C p = -b
     S = C.T @ C
+    eigenvalues = np.linalg.eigvalsh(S)
+    if not eigenvalues[0] > PIVOT_MIN_EIGEN_RATIO * eigenvalues[-1]:
+        raise DegeneratePoseSetError(
+            f"the {n} poses of the fit share (nearly) one orientation, or turn about one axis "
+            "only: delete repeated touches and touch from more varied orientations",
+            reason="orientations-too-similar",
+            details={"eigenvalues": eigenvalues.tolist()},
+        )
     S_inv = np.linalg.inv(S)
     p0 = S_inv @ -(C.T @ b)
     r = C @ p0 + b
@@ -270,7 +283,7 @@ def _fit_pivot(R: FloatArray, e: FloatArray) -> _Fit:
         p=p,
         X=Rm @ p + em,
         covariance=s2 * S_inv,
-        singular_values=np.sqrt(np.clip(np.linalg.eigvalsh(S)[::-1], 0.0, None)),
+        singular_values=np.sqrt(np.clip(eigenvalues[::-1], 0.0, None)),
         loo=_leave_one_out(C.reshape(n, 3, 3), r, S_inv, 1.0 - 1.0 / n),
         used=np.ones(n, dtype=bool),
         residuals=np.sqrt(r2),
@@ -442,6 +455,7 @@ def _best_subset(R: FloatArray, e: FloatArray) -> NDArray[np.intp]:
         sample = np.sort(rng.choice(n, MEDIAN_SAMPLE, replace=False))
     tips = np.einsum("nij,hj->hni", R[sample], p) + e[sample]  # (H, n, 3)
     medians = np.median(np.linalg.norm(tips - X[:, None], axis=2), axis=1)
+    medians[np.linalg.eigvalsh(G)[:, 0] < SUBSET_MIN_EIGENVALUE] = np.inf
     return subsets[int(np.argmin(medians))]
 
 
