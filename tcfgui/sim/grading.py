@@ -28,6 +28,7 @@ CSV_COLUMNS = (
     "spread_deg",
     "passed",
     "error",
+    "reasons",
 )
 
 
@@ -68,7 +69,12 @@ class GradeRow:
             "spread_deg": "" if s is None else f"{s.spread_deg:.1f}",
             "passed": "" if s is None else ("yes" if s.passed else "no"),
             "error": self.error,
+            "reasons": "" if s is None else "; ".join(s.reasons),
         }
+
+    def why(self) -> str:
+        """Why the row is not a pass: the error, else the tolerances missed ("" for a pass)."""
+        return "; ".join(filter(None, (self.error, *(self.score.reasons if self.score else ()))))
 
 
 def grade_file(ex: Exercise, path: str | os.PathLike, method: str = "pivot") -> GradeRow:
@@ -97,8 +103,8 @@ def grade_files(
 
 def format_table(rows: Sequence[GradeRow]) -> str:
     """A fixed-width text table of ``rows`` (one line per file) with a summary line."""
-    headers = ("file", "trainee", "pos mm", "ori °", "touches", "spread °", "passed", "error")
-    table = [headers] + [tuple(row.cells().values()) for row in rows]
+    headers = ("file", "trainee", "pos mm", "ori °", "touches", "spread °", "passed", "why")
+    table = [headers] + [(*list(row.cells().values())[:7], row.why()) for row in rows]
     widths = [max(len(line[k]) for line in table) for k in range(len(headers) - 1)]
     lines = [
         "  ".join(c.ljust(w) for c, w in zip(line[:-1], widths, strict=True)) + "  " + line[-1]

@@ -62,6 +62,8 @@ class Score:
         RMS of the position residuals (mm); None when unsolved.
     feedback : tuple of str
         Plain-words sentences: what went well, what to change, what the errors mean.
+    reasons : tuple of str
+        Short phrases, one per tolerance missed (empty when passed): why it did not pass.
     """
 
     passed: bool
@@ -71,6 +73,7 @@ class Score:
     spread_deg: float
     residual_rms_mm: float | None
     feedback: tuple[str, ...]
+    reasons: tuple[str, ...] = ()
 
     def to_json(self) -> dict:
         """A JSON-ready dict with the attribute names as keys."""
@@ -82,6 +85,7 @@ class Score:
             "spread_deg": self.spread_deg,
             "residual_rms_mm": self.residual_rms_mm,
             "feedback": list(self.feedback),
+            "reasons": list(self.reasons),
         }
 
 
@@ -125,13 +129,30 @@ def score_solution(ex: Exercise, solution: ToolSolution, T_base_flange_touches: 
     orientation_error = _orientation_error(ex, solution)
     spread = _spread_deg(T)
     checks = [
-        position_error <= tol.position_mm,
-        len(T) >= tol.min_touches,
-        spread >= tol.min_spread_deg,
+        (
+            position_error <= tol.position_mm,
+            f"TCP {position_error:.3f} mm off (tolerance {tol.position_mm:g} mm)",
+        ),
+        (len(T) >= tol.min_touches, f"{len(T)} touches, at least {tol.min_touches} needed"),
+        (
+            spread >= tol.min_spread_deg,
+            f"touches spread {spread:.0f}°, at least {tol.min_spread_deg:g}° needed",
+        ),
     ]
     if ex.has_orientation:
-        checks.append(orientation_error is not None and orientation_error <= tol.orientation_deg)
-    passed = all(checks)
+        if orientation_error is None:
+            checks.append(
+                (False, "tool axes not identified (orientation poses missing or unusable)")
+            )
+        else:
+            checks.append(
+                (
+                    orientation_error <= tol.orientation_deg,
+                    f"axes {orientation_error:.2f}° off (tolerance {tol.orientation_deg:g}°)",
+                )
+            )
+    reasons = tuple(reason for ok, reason in checks if not ok)
+    passed = not reasons
     feedback = _verdict(ex, passed, position_error, orientation_error)
     feedback += _diversity_feedback(ex, T, spread)
     feedback += _hidden_error_feedback(ex, solution, position_error, spread)
@@ -145,6 +166,7 @@ def score_solution(ex: Exercise, solution: ToolSolution, T_base_flange_touches: 
         spread_deg=spread,
         residual_rms_mm=float(solution.position.rms_mm),
         feedback=tuple(feedback),
+        reasons=reasons,
     )
 
 
@@ -328,6 +350,7 @@ def _unsolved(ex: Exercise, T: NDArray[np.float64], err: DegeneratePoseSetError)
         spread_deg=spread,
         residual_rms_mm=None,
         feedback=tuple(feedback + list(ex.error_model.describe())),
+        reasons=(f"TCP not identified: {err}",),
     )
 
 

@@ -37,8 +37,10 @@ def test_rows_for_good_bad_and_unreadable_files(tmp_path):
     assert "pose set is from exercise '01-pointer-first-touches'" in rows[2].error
     assert [r.graded for r in rows] == [True, True, True, False, False]
     assert "broken.tcfposes.json" in rows[3].error and "missing.tcfposes.json" in rows[4].error
+    assert rows[0].why() == "" and rows[1].why().startswith("TCP not identified: ")
     table = format_table(rows)
     assert table.splitlines()[0].split()[:2] == ["file", "trainee"]
+    assert "TCP not identified: " in table.splitlines()[2]
     assert table.splitlines()[-1] == "1 of 5 passed; 2 could not be graded"
 
 
@@ -54,3 +56,4 @@ def test_csv_content(tmp_path):
     assert float(table[0]["position_error_mm"]) == round(rows[0].score.position_error_mm, 4)
     assert table[0]["touches"] == "6" and table[1]["position_error_mm"] == ""
     assert table[3]["passed"] == "" and "broken" in table[3]["error"]
+    assert table[0]["reasons"] == "" and "not identified" in table[1]["reasons"]

@@ -157,3 +157,13 @@ def test_residual_vs_truth_explains_a_hidden_error(npoint):
     assert any("small residual can hide a large TCP error" in line for line in lines)
     good = solve_poseset(flange_poseset(npoint, GOOD, noise_mm=0.1, orientation=False))
     assert any("honest guide" in line for line in residual_vs_truth(npoint, good))
+
+
+def test_reasons_name_each_missed_tolerance():
+    ex = load_exercise("04-spindle-encoder-noise")
+    few = flange_poseset(ex, GOOD[:4], orientation=False)
+    score = score_poseset(ex, few)
+    assert not score.passed
+    assert score.reasons == (f"4 touches, at least {ex.tolerances.min_touches} needed",)
+    good = score_poseset(ex, flange_poseset(ex, GOOD, orientation=False))
+    assert good.passed and good.reasons == ()
