@@ -632,6 +632,10 @@
         <translation>N 点法的触碰次数</translation>
     </message>
     <message>
+        <source>Number of touches of the spike</source>
+        <translation>触碰参考尖点的次数</translation>
+    </message>
+    <message>
         <source>Capture for this step</source>
         <translation>记录本步位姿</translation>
     </message>
