@@ -146,7 +146,8 @@ def procedure_steps(procedure: str = "seven-point", touches: int = 4) -> tuple[P
     ----------
     procedure : {"seven-point", "n-point"}
     touches : int
-        Number of touches for ``n-point`` (4 to 9); ``seven-point`` always has four.
+        Number of touches of the spike (4 to 9); the paper's seven-point procedure has four,
+        an exercise may ask for more before the three orientation poses.
 
     Raises
     ------
@@ -155,9 +156,7 @@ def procedure_steps(procedure: str = "seven-point", touches: int = 4) -> tuple[P
     """
     if procedure not in PROCEDURES:
         raise ValueError(f"procedure: expected one of {', '.join(PROCEDURES)}, got {procedure!r}")
-    if procedure == "seven-point":
-        touches = MIN_TOUCHES
-    elif not MIN_TOUCHES <= touches <= MAX_TOUCHES:
+    if not MIN_TOUCHES <= touches <= MAX_TOUCHES:
         raise ValueError(f"touches: expected {MIN_TOUCHES} to {MAX_TOUCHES}, got {touches}")
     steps = [_touch_step(k, touches) for k in range(touches)]
     if procedure == "seven-point":

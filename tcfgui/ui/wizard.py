@@ -62,7 +62,7 @@ class ProcedureWizard(QDialog):
         self,
         controller: SessionController,
         procedure: str = "seven-point",
-        touches: int = 6,
+        touches: int = 4,
         undo_stack: QUndoStack | None = None,
         parent: QWidget | None = None,
     ) -> None:
@@ -92,7 +92,7 @@ class ProcedureWizard(QDialog):
         self.touches_spin.setRange(MIN_TOUCHES, MAX_TOUCHES)
         self.touches_spin.setValue(max(MIN_TOUCHES, min(MAX_TOUCHES, touches)))
         self.touches_spin.setPrefix(self.tr("touches "))
-        self.touches_spin.setToolTip(self.tr("Number of touches of the n-point procedure"))
+        self.touches_spin.setToolTip(self.tr("Number of touches of the spike"))
         row.addWidget(self.procedure_combo, 1)
         row.addWidget(self.touches_spin)
         layout.addLayout(row)
@@ -159,7 +159,6 @@ class ProcedureWizard(QDialog):
 
     def _on_procedure_changed(self) -> None:
         procedure = self.procedure_combo.currentData()
-        self.touches_spin.setEnabled(procedure == "n-point")
         self.steps = procedure_steps(procedure, self.touches_spin.value())
         self.current = 0
         self._on_controller_poses_changed()
@@ -186,7 +185,6 @@ class ProcedureWizard(QDialog):
     # -- showing -------------------------------------------------------------------------
 
     def _refresh(self) -> None:
-        self.touches_spin.setEnabled(self.procedure_combo.currentData() == "n-point")
         self.step_list.blockSignals(True)
         self.step_list.clear()
         for check in self.checks:

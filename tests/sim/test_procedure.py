@@ -175,3 +175,9 @@ def test_x_before_origin_is_a_problem():
     capture_at(session, R_DOWN, orientation_targets(session.cell.spike_tip_base)[1], steps[5])
     check = checks_of(session, steps)[5]
     assert check.level == "problem" and "origin before P6" in check.messages[0]
+
+
+def test_seven_point_takes_the_touches_an_exercise_asks_for():
+    steps = procedure_steps("seven-point", 6)
+    assert [s.role for s in steps] == ["tcp"] * 6 + ["orient-origin", "orient-x", "orient-z"]
+    assert [s.label for s in steps][-3:] == ["P7", "P8", "P9"]

@@ -135,3 +135,15 @@ def test_training_menu_opens_one_wizard_on_the_windows_undo_stack(make_main_wind
     assert [p.label for p in window.controller.session.poses] == ["P1"]
     window.undo_stack.undo()
     assert window.controller.session.poses == []
+
+
+def test_wizard_of_an_exercise_asks_for_its_minimum_touches(make_main_window):
+    from tcfgui.sim.exercise import load_exercise
+    from tcfgui.ui import training_actions
+
+    window = make_main_window()
+    exercise = load_exercise("07-torch-uncalibrated-robot")
+    window.controller.start_exercise(exercise, "test")
+    wizard = training_actions.open_wizard(window)
+    touches = [s for s in wizard.steps if s.role == "tcp"]
+    assert len(touches) == exercise.tolerances.min_touches > 4
