@@ -2,6 +2,25 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="zh_CN">
 <context>
+    <name>Autosave</name>
+    <message>
+        <source>Autosave failed: {0}</source>
+        <translation>自动保存失败：{0}</translation>
+    </message>
+    <message>
+        <source>Recover session</source>
+        <translation>恢复会话</translation>
+    </message>
+    <message>
+        <source>tcfgui did not close properly last time.
+
+Recover {0}?</source>
+        <translation>tcfgui 上次未正常关闭。
+
+是否恢复 {0}？</translation>
+    </message>
+</context>
+<context>
     <name>ExerciseDialog</name>
     <message>
         <source>Start exercise</source>
@@ -626,10 +645,6 @@
     <message>
         <source>touches </source>
         <translation>触碰次数 </translation>
-    </message>
-    <message>
-        <source>Number of touches of the n-point procedure</source>
-        <translation>N 点法的触碰次数</translation>
     </message>
     <message>
         <source>Number of touches of the spike</source>

@@ -8,13 +8,13 @@ whether to restore a session whose process ended without a clean exit.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QObject, QTimer
+from PySide6.QtCore import QCoreApplication, QObject, QTimer
 from PySide6.QtWidgets import QMessageBox, QWidget
 
 from tcfgui.sim.journal import Journal, discard_journal, orphaned_journals
 from tcfgui.ui.session_controller import SessionController
 
-#: Delay (ms) after the last joint change before the joints are journaled.
+# Delay (ms) after the last joint change before the joints are journaled.
 JOINTS_DELAY_MS = 300
 
 
@@ -50,7 +50,8 @@ class Autosave(QObject):
             self.journal.record(self._controller.session)
         except OSError as err:
             if not self._failed:
-                self._controller.status_reported.emit(f"Autosave failed: {err}")
+                message = self.tr("Autosave failed: {0}").format(err)
+                self._controller.status_reported.emit(message)
             self._failed = True
         else:
             self._failed = False
@@ -70,8 +71,10 @@ def offer_recovery(parent: QWidget, controller: SessionController, directory=Non
     for entry in orphaned_journals(directory):
         answer = QMessageBox.question(
             parent,
-            "Recover session",
-            f"tcfgui did not close properly last time.\n\nRecover {entry.describe()}?",
+            QCoreApplication.translate("Autosave", "Recover session"),
+            QCoreApplication.translate(
+                "Autosave", "tcfgui did not close properly last time.\n\nRecover {0}?"
+            ).format(entry.describe()),
             QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
             QMessageBox.StandardButton.Yes,
         )
