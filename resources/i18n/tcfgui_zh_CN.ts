@@ -35,8 +35,28 @@ Recover {0}?</source>
         <translation>开始</translation>
     </message>
     <message>
+        <source>Open exercise file…</source>
+        <translation>打开练习文件…</translation>
+    </message>
+    <message>
+        <source>Start an exercise handed out as a file by an instructor</source>
+        <translation>开始教师以文件形式分发的练习</translation>
+    </message>
+    <message>
         <source>Trainee</source>
         <translation>学员</translation>
+    </message>
+    <message>
+        <source>Open exercise file</source>
+        <translation>打开练习文件</translation>
+    </message>
+    <message>
+        <source>Exercise files (*.json)</source>
+        <translation>练习文件 (*.json)</translation>
+    </message>
+    <message>
+        <source>Cannot open exercise</source>
+        <translation>无法打开练习</translation>
     </message>
     <message>
         <source>No exercises are installed.</source>

@@ -2,23 +2,27 @@
 
 The list shows each built-in exercise as "level — title"; the pane beside it its instructions,
 robot, tool, error model and tolerances (never the true tool frame). An exercise file that
-fails to load is listed, disabled, with the reason. The trainee's name is asked here once and
-stays editable in the training panel.
+fails to load is listed, disabled, with the reason. "Open exercise file…" adds an exercise an
+instructor handed out as a file. The trainee's name is asked here once and stays editable in
+the training panel.
 """
 
 from __future__ import annotations
 
 import html
+from pathlib import Path
 
 from PySide6.QtCore import QCoreApplication, Qt
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
+    QFileDialog,
     QHBoxLayout,
     QLabel,
     QLineEdit,
     QListWidget,
     QListWidgetItem,
+    QMessageBox,
     QTextBrowser,
     QVBoxLayout,
     QWidget,
@@ -76,6 +80,11 @@ class ExerciseDialog(QDialog):
             QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
         )
         self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText(self.tr("Start"))
+        open_button = self.buttons.addButton(
+            self.tr("Open exercise file…"), QDialogButtonBox.ButtonRole.ActionRole
+        )
+        open_button.setToolTip(self.tr("Start an exercise handed out as a file by an instructor"))
+        open_button.clicked.connect(self.open_exercise_file)
         self.buttons.accepted.connect(self._accept_if_valid)
         self.buttons.rejected.connect(self.reject)
         self._build_layout()
@@ -111,6 +120,26 @@ class ExerciseDialog(QDialog):
     def select_exercise(self, name: str) -> None:
         """Highlight the exercise called ``name`` (for scripts and tests)."""
         self._select(name)
+
+    def open_exercise_file(self) -> None:
+        """Ask for an exercise file, list it and select it (a dialog says why it is invalid)."""
+        path, _filter = QFileDialog.getOpenFileName(
+            self, self.tr("Open exercise file"), "", self.tr("Exercise files (*.json)")
+        )
+        if path:
+            self.add_exercise_file(path)
+
+    def add_exercise_file(self, path: str) -> Exercise | None:
+        """Load the exercise at ``path``, list it and select it; None (and a dialog) if invalid."""
+        try:
+            exercise = load_exercise(Path(path))
+        except TcfguiError as err:
+            QMessageBox.warning(self, self.tr("Cannot open exercise"), str(err))
+            return None
+        item = _item(exercise.name, exercise, "")
+        self.list.addItem(item)
+        self.list.setCurrentItem(item)
+        return exercise
 
     def trainee(self) -> str:
         """The trainee's name as typed (stripped)."""

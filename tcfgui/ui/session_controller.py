@@ -28,7 +28,12 @@ from PySide6.QtCore import QObject, Signal
 from tcfgui.core.errors import TcfguiError
 from tcfgui.core.poseset import Pose, PoseSet, load_poseset
 from tcfgui.sim.cell import Cell
-from tcfgui.sim.exercise import Exercise, cell_from_exercise, load_exercise
+from tcfgui.sim.exercise import (
+    Exercise,
+    builtin_exercise_names,
+    cell_from_exercise,
+    load_exercise,
+)
 from tcfgui.sim.journal import JournalEntry
 from tcfgui.sim.scoring import Score, score_poseset
 from tcfgui.sim.session import Session
@@ -205,7 +210,7 @@ class SessionController(QObject):
 
     def _session_from_poseset(self, poseset: PoseSet, path) -> tuple[Session, bool]:
         """A clean session holding ``poseset``, resuming its exercise; and whether it changed."""
-        exercise = self._exercise_named(poseset.meta.get("exercise"))
+        exercise = self._exercise_of(poseset.meta)
         cell = cell_from_exercise(exercise) if exercise is not None else self._session.cell
         session = Session.from_poseset(poseset, cell, path)
         session.set_method(self._session.method)
@@ -217,15 +222,24 @@ class SessionController(QObject):
         session.dirty = False
         return session, changed
 
-    def _exercise_named(self, name) -> Exercise | None:
+    def _exercise_of(self, meta: dict) -> Exercise | None:
+        """The exercise a pose set was saved in: ``meta.exercise`` (a built-in name, or the
+        name of the exercise file ``meta.exercise_file``), or None when it cannot be loaded."""
+        name, file = meta.get("exercise"), meta.get("exercise_file")
         if not isinstance(name, str) or not name:
             return None
         if self.exercise is not None and self.exercise.name == name:
             return self.exercise
-        try:
-            return load_exercise(name)
-        except TcfguiError:
-            return None
+        candidates = [name] if name in builtin_exercise_names() else []
+        candidates += [Path(file)] if isinstance(file, str) and file else []
+        for candidate in candidates:
+            try:
+                exercise = load_exercise(candidate)
+            except TcfguiError:
+                continue
+            if exercise.name == name:
+                return exercise
+        return None
 
     def save(self, path: str | Path) -> None:
         """Save the poses to ``path``."""
@@ -253,8 +267,8 @@ class SessionController(QObject):
     def leave_exercise(self) -> None:
         """Back to free practice on the same cell (the poses are kept, untagged)."""
         if self._assign_exercise(None):
-            self._session.meta.pop("exercise", None)
-            self._session.meta.pop("trainee", None)
+            for key in ("exercise", "exercise_file", "trainee"):
+                self._session.meta.pop(key, None)
             self._emit_exercise_changed()
 
     def set_trainee(self, trainee: str) -> None:
@@ -299,6 +313,10 @@ class SessionController(QObject):
             return
         session.meta["exercise"] = self.exercise.name
         session.meta["trainee"] = self.trainee
+        if self.exercise.name in builtin_exercise_names():
+            session.meta.pop("exercise_file", None)
+        else:
+            session.meta["exercise_file"] = str(Path(self.exercise.source).resolve())
 
     def _replace(self, session: Session, exercise_changed: bool = False) -> None:
         self._session = session

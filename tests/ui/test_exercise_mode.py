@@ -202,3 +202,34 @@ def test_exercise_dialog_lists_levels_and_hides_the_truth(qtbot, beginner):
     details = dialog.details.toPlainText()
     assert beginner.instructions[:30] in details
     assert "T_flange_tool" not in details
+
+
+def test_exercise_handed_out_as_a_file_starts_and_resumes(
+    qtbot, make_main_window, dialogs, beginner, tmp_path
+):
+    with open(beginner.source, encoding="utf-8") as fh:
+        doc = json.load(fh)
+    doc.update(name="lab3-first-touches", title="Lab 3: first touches")
+    handout = tmp_path / "lab3-first-touches.json"
+    handout.write_text(json.dumps(doc), encoding="utf-8")
+    broken = tmp_path / "broken.json"
+    broken.write_text("{", encoding="utf-8")
+
+    dialog = ExerciseDialog(trainee="Ada")
+    qtbot.addWidget(dialog)
+    assert dialog.add_exercise_file(str(broken)) is None
+    assert dialogs.calls and "broken.json" in dialogs.calls[-1][2]
+    exercise = dialog.add_exercise_file(str(handout))
+    assert dialog.selected_exercise() is exercise and exercise.name == "lab3-first-touches"
+
+    window = make_main_window()
+    window.start_exercise(exercise, "Ada")
+    window.controller.capture("tcp")
+    path = tmp_path / "attempt.tcfposes.json"
+    window._save_to(path)
+    meta = json.loads(path.read_text())["meta"]
+    assert meta["exercise"] == "lab3-first-touches"
+    assert meta["exercise_file"] == str(handout.resolve())
+    window.controller.leave_exercise()
+    window.open_file(path, ask=False)
+    assert window.exercise is not None and window.exercise.title == "Lab 3: first touches"
