@@ -15,7 +15,9 @@ import pytest
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 # Crash-recovery journals of the app started by tests never land in the user's state folder.
-os.environ.setdefault("TCFGUI_STATE_DIR", tempfile.mkdtemp(prefix="tcfgui-test-state-"))
+if "TCFGUI_STATE_DIR" not in os.environ:
+    _STATE_DIR = tempfile.TemporaryDirectory(prefix="tcfgui-test-state-")
+    os.environ["TCFGUI_STATE_DIR"] = _STATE_DIR.name
 
 
 def pytest_configure(config):
