@@ -15,6 +15,7 @@ import copy
 import errno
 import importlib
 import json
+import os
 import re
 import reprlib
 import time
@@ -41,6 +42,8 @@ MAX_MESSAGE = 5000
 COUNTS: dict[str, int] = {}
 
 FUZZ = dict(
+    # CI replays one fixed sequence (a red build means a real regression); developers explore.
+    derandomize=os.environ.get("CI") == "true",
     deadline=None,
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
@@ -174,7 +177,9 @@ class Doc:
         self.value = value
 
     def __repr__(self) -> str:
-        short = reprlib.Repr(maxlevel=5, maxstring=60, maxother=60, maxlist=8, maxdict=12)
+        short = reprlib.Repr()
+        short.maxlevel, short.maxstring, short.maxother = 5, 60, 60
+        short.maxlist, short.maxdict = 8, 12
         return f"Doc({short.repr(self.value)})"
 
 
@@ -225,8 +230,9 @@ def mutated(seeds: list[dict]) -> st.SearchStrategy:
 
 
 def _field_pattern(seeds: list) -> re.Pattern:
-    """Words that name a field of the format: the seeds' keys and 'pose N', 'joint N', 'row N'."""
+    """Words that name a field: the seeds' and mutations' keys, and 'pose N', 'joint N', 'row N'."""
     keys = {k for seed in seeds for path in _paths(seed) for k in path if isinstance(k, str)}
+    keys |= {k for k in KEYS if k.isidentifier()}  # fields the mutations add
     words = sorted((re.escape(k) for k in keys if len(k) > 1), key=len, reverse=True)
     return re.compile(r"\b(" + "|".join(words) + r")\b|\b(pose|joint|row) \d+")
 
