@@ -10,6 +10,8 @@ import os
 from functools import cache
 from pathlib import Path
 
+from tcfgui.core.fileio import describe_value
+
 
 @cache
 def resource_dir() -> Path:
@@ -42,10 +44,15 @@ def builtin_or_path(name_or_path: str | os.PathLike, kind: str, error: type[Exce
     if not isinstance(name_or_path, str) or looks_like_path:
         return Path(text)
     path = resource_path(kind, f"{text}.json")
-    if not path.is_file():
+    try:
+        known = path.is_file()
+    except OSError:  # e.g. a name too long for a file name
+        known = False
+    if not known:
         noun = kind.rstrip("s")
         raise error(
-            f"unknown {noun} {text!r}: built-in {kind} are {', '.join(builtin_names(kind))} "
+            f"unknown {noun} {describe_value(text)}: built-in {kind} are "
+            f"{', '.join(builtin_names(kind))} "
             f"(or give the path of a {noun} JSON file)"
         )
     return path

@@ -97,7 +97,7 @@ def atomic_write_json(path: str | os.PathLike, document: Any) -> None:
 def check_finite_number(value: Any, where: str, error: type[InputError] = InputError) -> float:
     """Return ``value`` as a float, or raise ``error`` naming ``where``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise error(f"{where}: expected a number, got {describe_value(value)}")
+        raise error(f"{where}: expected a number, got {describe_value(value, 'the text ')}")
     try:
         number = float(value)
     except OverflowError as err:  # an integer beyond float range, e.g. 1 and 400 zeros
@@ -107,7 +107,12 @@ def check_finite_number(value: Any, where: str, error: type[InputError] = InputE
     return number
 
 
-def describe_value(value: Any, text_prefix: str = "the text ") -> str:
+def shorten(text: str, limit: int = 30) -> str:
+    """``text``, or its start and "..." when longer than ``limit`` characters."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def describe_value(value: Any, text_prefix: str = "") -> str:
     """A short description of a parsed JSON value for an error message (at most ~45 characters).
 
     Texts are quoted (after ``text_prefix``) and cut, numbers shown unless they have more than
@@ -115,14 +120,13 @@ def describe_value(value: Any, text_prefix: str = "the text ") -> str:
     a message.
     """
     if isinstance(value, str):
-        shown = value if len(value) <= 30 else value[:27] + "..."
-        return f"{text_prefix}{shown!r}"
+        return f"{text_prefix}{shorten(value)!r}"
     if value is None:
         return "null"
     if isinstance(value, bool):
         return "a boolean"
     if isinstance(value, int) and abs(value) >= 10**20:
-        return f"an integer of {len(str(abs(value)))} digits"
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
     if isinstance(value, (int, float)):
         return repr(value)
     if isinstance(value, list):

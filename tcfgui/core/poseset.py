@@ -30,6 +30,7 @@ from tcfgui.core.fileio import (
     check_finite_number,
     describe_value,
     read_json_file,
+    shorten,
 )
 from tcfgui.core.robot_io import builtin_robot_names, load_robot, robot_from_dict, robot_to_dict
 from tcfgui.core.transforms import nearest_rotation, orthonormality_error
@@ -118,7 +119,9 @@ class PoseSet:
         poses = self.select(role)
         for p in poses:
             if p.joints is None and p.flange is None:
-                raise PoseSetFormatError(f"pose {p.label}: it has neither joints nor a flange pose")
+                raise PoseSetFormatError(
+                    f"pose {shorten(p.label)}: it has neither joints nor a flange pose"
+                )
         T = np.empty((len(poses), 4, 4))
         joint_rows = [i for i, p in enumerate(poses) if p.flange is None]
         for i, p in enumerate(poses):
@@ -127,7 +130,7 @@ class PoseSet:
         if joint_rows:
             if self.robot is None:
                 raise PoseSetFormatError(
-                    f"pose {poses[joint_rows[0]].label}: joint values need a robot; "
+                    f"pose {shorten(poses[joint_rows[0]].label)}: joint values need a robot; "
                     "the pose set names none"
                 )
             T[joint_rows] = self.robot.fk(np.stack([poses[i].joints for i in joint_rows]))
@@ -200,8 +203,8 @@ def _resolve_robot(ref: Any, where: str) -> Robot | None:
         if ref not in names:
             raise _fail(
                 where,
-                f"field 'robot': unknown robot {ref!r}; expected one of {', '.join(names)} "
-                "or an inline robot object",
+                f"field 'robot': unknown robot {describe_value(ref)}; "
+                f"expected one of {', '.join(names)} or an inline robot object",
             )
         return load_robot(ref)
     if isinstance(ref, dict):
@@ -273,7 +276,7 @@ def _parse_pose(doc: Any, index: int, file: str, robot: Robot | None, units: dic
     label = doc.get("label", f"P{index}")
     if not isinstance(label, str) or not label.strip():
         raise _fail(where, f"field 'label': expected a non-empty text, got {_shown(label)}")
-    where = f"{file}: pose {index} ({label})"
+    where = f"{file}: pose {index} ({shorten(label)})"
     role = _choice(doc, "role", ROLES, where, needed=False) or "tcp"
     if ("joints" in doc) == ("flange" in doc):
         raise _fail(where, "expected exactly one of 'joints' (six values) or 'flange' (4x4)")

@@ -16,7 +16,7 @@ import numpy as np
 
 from tcfgui.core.dh import CONVENTIONS, N_JOINTS, Joint, Robot
 from tcfgui.core.errors import RobotFileError
-from tcfgui.core.fileio import check_finite_number, read_json_file
+from tcfgui.core.fileio import check_finite_number, describe_value, read_json_file
 from tcfgui.core.transforms import orthonormality_error
 from tcfgui.paths import builtin_names, builtin_or_path
 
@@ -60,7 +60,7 @@ def robot_from_dict(doc: Any, where: str) -> Robot:
         What to name in error messages: the file path, or e.g. ``"poses.json: robot"``.
     """
     if not isinstance(doc, dict):
-        raise RobotFileError(f"{where}: expected a robot object {{...}}, got {_kind(doc)}")
+        raise RobotFileError(f"{where}: expected a robot object {{...}}, got {describe_value(doc)}")
     name = _text(doc, "name", where, required=True)
     convention = _choice(doc, "convention", CONVENTIONS, where)
     length_scale = LENGTH_UNITS[_choice(doc, "length_unit", tuple(LENGTH_UNITS), where)]
@@ -68,11 +68,12 @@ def robot_from_dict(doc: Any, where: str) -> Robot:
     vendor = _text(doc, "vendor", where)
     if vendor and vendor not in VENDORS:
         raise RobotFileError(
-            f"{where}: vendor: expected one of {', '.join(VENDORS)} (or no vendor), got {vendor!r}"
+            f"{where}: vendor: expected one of {', '.join(VENDORS)} (or no vendor), got "
+            f"{describe_value(vendor)}"
         )
     rows = doc.get("joints")
     if not isinstance(rows, list) or len(rows) != N_JOINTS:
-        got = f"{len(rows)} entries" if isinstance(rows, list) else _kind(rows)
+        got = f"{len(rows)} entries" if isinstance(rows, list) else describe_value(rows)
         raise RobotFileError(f"{where}: joints: expected a list of {N_JOINTS} joints, got {got}")
     joints = tuple(
         _joint(row, f"{where}: joint {i + 1}", length_scale, angle_scale)
@@ -124,14 +125,15 @@ def _home(value: Any, where: str, joints: tuple[Joint, ...], angle_scale: float)
         return None
     if not (isinstance(value, list) and len(value) == N_JOINTS):
         raise RobotFileError(
-            f"{where}: expected a list of {N_JOINTS} joint values (or no home), got {_kind(value)}"
+            f"{where}: expected a list of {N_JOINTS} joint values (or no home), got "
+            f"{describe_value(value)}"
         )
     home = []
     for i, (entry, joint) in enumerate(zip(value, joints, strict=True)):
         q = check_finite_number(entry, f"{where}: joint {i + 1}", RobotFileError) * angle_scale
         if not joint.q_min <= q <= joint.q_max:
             raise RobotFileError(
-                f"{where}: joint {i + 1}: {entry!r} is outside the joint limits "
+                f"{where}: joint {i + 1}: {describe_value(entry)} is outside the joint limits "
                 f"[{_degrees(joint.q_min):g}°, {_degrees(joint.q_max):g}°]"
             )
         home.append(q)
@@ -145,11 +147,14 @@ def _degrees(angle: float) -> float:
 
 def _joint(row: Any, where: str, length_scale: float, angle_scale: float) -> Joint:
     if not isinstance(row, dict):
-        raise RobotFileError(f"{where}: expected an object with alpha, a, d, got {_kind(row)}")
+        raise RobotFileError(
+            f"{where}: expected an object with alpha, a, d, got {describe_value(row)}"
+        )
     unknown = sorted(set(row) - set(JOINT_FIELDS))
     if unknown:
         raise RobotFileError(
-            f"{where}: unknown field {unknown[0]!r} (expected {', '.join(JOINT_FIELDS)})"
+            f"{where}: unknown field {describe_value(unknown[0])} "
+            f"(expected {', '.join(JOINT_FIELDS)})"
         )
     for key in ("alpha", "a", "d"):
         if key not in row:
@@ -162,13 +167,13 @@ def _joint(row: Any, where: str, length_scale: float, angle_scale: float) -> Joi
 
     sign = number("sign", 1.0, 1.0)
     if sign not in (1.0, -1.0):
-        raise RobotFileError(f"{where}: sign: expected 1 or -1, got {row['sign']!r}")
+        raise RobotFileError(f"{where}: sign: expected 1 or -1, got {describe_value(row['sign'])}")
     q_min = number("min", -DEFAULT_LIMIT, angle_scale)
     q_max = number("max", DEFAULT_LIMIT, angle_scale)
     if not q_min < q_max:
         raise RobotFileError(
-            f"{where}: min must be smaller than max, got min {row.get('min')!r} and "
-            f"max {row.get('max')!r}"
+            f"{where}: min must be smaller than max, got min {describe_value(row.get('min'))} and "
+            f"max {describe_value(row.get('max'))}"
         )
     return Joint(
         alpha=number("alpha", 0.0, angle_scale),
@@ -186,17 +191,21 @@ def _transform(value: Any, where: str, length_scale: float) -> np.ndarray | None
         return None
     expected = "null or a 4x4 rigid transform (4 rows of 4 numbers)"
     if not (isinstance(value, list) and len(value) == 4):
-        raise RobotFileError(f"{where}: expected {expected}, got {_kind(value)}")
+        raise RobotFileError(f"{where}: expected {expected}, got {describe_value(value)}")
     T = np.empty((4, 4))
     for i, row in enumerate(value):
         if not (isinstance(row, list) and len(row) == 4):
-            raise RobotFileError(f"{where}: row {i + 1}: expected 4 numbers, got {_kind(row)}")
+            raise RobotFileError(
+                f"{where}: row {i + 1}: expected 4 numbers, got {describe_value(row)}"
+            )
         for k, entry in enumerate(row):
             T[i, k] = check_finite_number(
                 entry, f"{where}: row {i + 1} column {k + 1}", RobotFileError
             )
     if not np.array_equal(T[3], [0.0, 0.0, 0.0, 1.0]):
-        raise RobotFileError(f"{where}: row 4: expected [0, 0, 0, 1], got {value[3]!r}")
+        raise RobotFileError(
+            f"{where}: row 4: expected [0, 0, 0, 1], got {describe_value(value[3])}"
+        )
     R = T[:3, :3]
     if orthonormality_error(R) > RIGID_TOLERANCE or np.linalg.det(R) < 0:
         raise RobotFileError(
@@ -213,7 +222,9 @@ def _text(doc: dict, key: str, where: str, required: bool = False) -> str:
         return ""
     value = doc[key]
     if not isinstance(value, str) or (required and not value.strip()):
-        raise RobotFileError(f"{where}: {key}: expected a non-empty text, got {_kind(value)}")
+        raise RobotFileError(
+            f"{where}: {key}: expected a non-empty text, got {describe_value(value)}"
+        )
     return value
 
 
@@ -222,19 +233,5 @@ def _choice(doc: dict, key: str, options: tuple[str, ...], where: str) -> str:
     if key not in doc:
         raise RobotFileError(f"{where}: {key}: missing (expected {expected})")
     if doc[key] not in options:
-        raise RobotFileError(f"{where}: {key}: expected {expected}, got {_kind(doc[key])}")
+        raise RobotFileError(f"{where}: {key}: expected {expected}, got {describe_value(doc[key])}")
     return doc[key]
-
-
-def _kind(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "a boolean"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    return "an object" if isinstance(value, dict) else type(value).__name__

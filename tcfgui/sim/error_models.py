@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tcfgui.core.dh import Robot
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import check_finite_number
+from tcfgui.core.fileio import check_finite_number, describe_value
 
 FIELDS = ("encoder_noise_deg", "dh_error_mm", "dh_error_deg", "jog_error", "seed")
 
@@ -59,7 +59,9 @@ class ErrorModel:
         for key in ("encoder_noise_deg", "dh_error_mm", "dh_error_deg"):
             value = getattr(self, key)
             if not (math.isfinite(value) and value >= 0.0):
-                raise InputError(f"error model: {key}: expected a number >= 0, got {value!r}")
+                raise InputError(
+                    f"error model: {key}: expected a number >= 0, got {describe_value(value)}"
+                )
 
     @property
     def has_dh_error(self) -> bool:
@@ -147,20 +149,30 @@ class ErrorModel:
             raise error(f"{where}: expected an object with {', '.join(FIELDS)}")
         unknown = sorted(set(doc) - set(FIELDS))
         if unknown:
-            raise error(f"{where}: unknown field {unknown[0]!r} (expected {', '.join(FIELDS)})")
+            raise error(
+                f"{where}: unknown field {describe_value(unknown[0])} "
+                f"(expected {', '.join(FIELDS)})"
+            )
         values: dict[str, Any] = {}
         for key in ("encoder_noise_deg", "dh_error_mm", "dh_error_deg"):
             if key in doc:
                 values[key] = check_finite_number(doc[key], f"{where}: {key}", error)
                 if values[key] < 0.0:
-                    raise error(f"{where}: {key}: expected a number >= 0, got {doc[key]!r}")
+                    raise error(
+                        f"{where}: {key}: expected a number >= 0, got {describe_value(doc[key])}"
+                    )
         if "jog_error" in doc:
             if not isinstance(doc["jog_error"], bool):
-                raise error(f"{where}: jog_error: expected true or false, got {doc['jog_error']!r}")
+                raise error(
+                    f"{where}: jog_error: expected true or false, got "
+                    f"{describe_value(doc['jog_error'])}"
+                )
             values["jog_error"] = doc["jog_error"]
         if "seed" in doc:
             seed = doc["seed"]
             if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-                raise error(f"{where}: seed: expected a whole number >= 0, got {seed!r}")
+                raise error(
+                    f"{where}: seed: expected a whole number >= 0, got {describe_value(seed)}"
+                )
             values["seed"] = seed
         return cls(**values)

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import check_finite_number, read_json_file
+from tcfgui.core.fileio import check_finite_number, describe_value, read_json_file
 from tcfgui.core.robot_io import load_robot
 from tcfgui.core.transforms import nearest_rotation, orthonormality_error
 from tcfgui.paths import builtin_names, builtin_or_path
@@ -226,9 +226,13 @@ def _check_header(doc: Any, where: str) -> None:
     if not isinstance(doc, dict):
         raise _fail(where, f"expected an exercise object {{...}}, got {type(doc).__name__}")
     if doc.get("format") != FORMAT:
-        raise _fail(where, f"field 'format': expected {FORMAT!r}, got {doc.get('format')!r}")
+        raise _fail(
+            where, f"field 'format': expected {FORMAT!r}, got {describe_value(doc.get('format'))}"
+        )
     if doc.get("version") != VERSION:
-        raise _fail(where, f"field 'version': expected {VERSION}, got {doc.get('version')!r}")
+        raise _fail(
+            where, f"field 'version': expected {VERSION}, got {describe_value(doc.get('version'))}"
+        )
 
 
 def _text(doc: dict, key: str, where: str, default: str | None = None) -> str:
@@ -236,7 +240,7 @@ def _text(doc: dict, key: str, where: str, default: str | None = None) -> str:
     if value is None:
         raise _fail(where, f"field {key!r} is missing")
     if not isinstance(value, str) or not value.strip():
-        raise _fail(where, f"field {key!r}: expected a non-empty text, got {value!r}")
+        raise _fail(where, f"field {key!r}: expected a non-empty text, got {describe_value(value)}")
     return value
 
 
@@ -244,13 +248,15 @@ def _choice(doc: dict, key: str, choices: tuple[str, ...], where: str) -> str:
     value = doc.get(key)
     if value not in choices:
         allowed = ", ".join(repr(c) for c in choices)
-        raise _fail(where, f"field {key!r}: expected one of {allowed}, got {value!r}")
+        raise _fail(where, f"field {key!r}: expected one of {allowed}, got {describe_value(value)}")
     return value
 
 
 def _vector(value: Any, n: int, where: str) -> NDArray[np.float64]:
     if not isinstance(value, list) or len(value) != n:
-        raise ExerciseFileError(f"{where}: expected a list of {n} numbers, got {value!r}")
+        raise ExerciseFileError(
+            f"{where}: expected a list of {n} numbers, got {describe_value(value)}"
+        )
     numbers = [
         check_finite_number(v, f"{where} entry {i + 1}", ExerciseFileError)
         for i, v in enumerate(value)
@@ -302,7 +308,9 @@ def _positive(value: Any, where: str) -> float:
 def _tolerances(doc: Any, procedure: str, where: str) -> Tolerances:
     here = f"{where}: field 'tolerances'"
     if not isinstance(doc, dict):
-        raise ExerciseFileError(f'{here}: expected an object {{"position_mm": ...}}, got {doc!r}')
+        raise ExerciseFileError(
+            f'{here}: expected an object {{"position_mm": ...}}, got {describe_value(doc)}'
+        )
     position = _positive(doc.get("position_mm"), f"{here}.position_mm")
     orientation = doc.get("orientation_deg")
     if procedure == "seven-point":
@@ -316,7 +324,8 @@ def _tolerances(doc: Any, procedure: str, where: str) -> Tolerances:
     low, high = N_POINT_TOUCHES
     if isinstance(touches, bool) or not isinstance(touches, int) or not low <= touches <= high:
         raise ExerciseFileError(
-            f"{here}.min_touches: expected a whole number from {low} to {high}, got {touches!r}"
+            f"{here}.min_touches: expected a whole number from {low} to {high}, got "
+            f"{describe_value(touches)}"
         )
     spread = check_finite_number(
         doc.get("min_spread_deg", 0.0), f"{here}.min_spread_deg", ExerciseFileError
@@ -339,7 +348,7 @@ def _truth(doc: dict, tool_name: str, where: str) -> NDArray[np.float64]:
         raise ExerciseFileError(f'{here} is missing (truth must be {{"T_flange_tool": 4x4}})')
     rows = truth["T_flange_tool"]
     if not isinstance(rows, list) or len(rows) != 4:
-        raise ExerciseFileError(f"{here}: expected 4 rows of 4 numbers, got {rows!r}")
+        raise ExerciseFileError(f"{here}: expected 4 rows of 4 numbers, got {describe_value(rows)}")
     T = np.stack([_vector(row, 4, f"{here} row {i + 1}") for i, row in enumerate(rows)])
     if (
         not np.allclose(T[3], [0, 0, 0, 1])

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import atomic_write_text
+from tcfgui.core.fileio import atomic_write_text, describe_value
 from tcfgui.core.poseset import load_poseset
 from tcfgui.sim.exercise import Exercise
 from tcfgui.sim.scoring import Score, score_poseset
@@ -90,7 +90,7 @@ def grade_file(ex: Exercise, path: str | os.PathLike, method: str = "pivot") -> 
     except InputError as err:
         return GradeRow(name, trainee, None, _one_line(err))
     other = poseset.meta.get("exercise")
-    note = "" if other in (None, ex.name) else f"pose set is from exercise {other!r}"
+    note = "" if other in (None, ex.name) else f"pose set is from exercise {describe_value(other)}"
     return GradeRow(name, trainee, score, note)
 
 

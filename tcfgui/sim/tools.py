@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import check_finite_number, read_json_file
+from tcfgui.core.fileio import check_finite_number, describe_value, read_json_file
 from tcfgui.core.transforms import transform_from_rotation_translation
 from tcfgui.paths import builtin_names, builtin_or_path
 from tcfgui.sim.scene import BoxPart, PolylinePart, ToolGeometry
@@ -44,6 +44,8 @@ TOP_KEYS = (
 )
 #: Largest distance (mm) between the tip polyline's last point and the TCP.
 TIP_TOLERANCE_MM = 1e-3
+#: Largest distance (mm) of any tool point from the flange: a tool is never 5 m long.
+MAX_TOOL_MM = 5000.0
 
 
 class ToolFileError(InputError):
@@ -109,17 +111,19 @@ def tool_from_dict(doc: Any, where: str) -> Tool:
         What to name in error messages: the file path, or e.g. ``"lesson.json: tool"``.
     """
     if not isinstance(doc, dict):
-        raise ToolFileError(f"{where}: expected a tool object {{...}}, got {_kind(doc)}")
+        raise ToolFileError(f"{where}: expected a tool object {{...}}, got {describe_value(doc)}")
     unknown = sorted(set(doc) - set(TOP_KEYS))
     if unknown:
         raise ToolFileError(
-            f"{where}: unknown field {unknown[0]!r} (expected {', '.join(TOP_KEYS)})"
+            f"{where}: unknown field {describe_value(unknown[0])} (expected {', '.join(TOP_KEYS)})"
         )
     if doc.get("format") != FORMAT:
-        raise ToolFileError(f"{where}: format: expected {FORMAT!r}, got {_kind(doc.get('format'))}")
+        raise ToolFileError(
+            f"{where}: format: expected {FORMAT!r}, got {describe_value(doc.get('format'))}"
+        )
     if doc.get("version") != VERSION:
         raise ToolFileError(
-            f"{where}: version: expected {VERSION}, got {_kind(doc.get('version'))}"
+            f"{where}: version: expected {VERSION}, got {describe_value(doc.get('version'))}"
         )
     length = LENGTH_UNITS[_choice(doc, "length_unit", tuple(LENGTH_UNITS), where)]
     angle = ANGLE_UNITS[_choice(doc, "angle_unit", tuple(ANGLE_UNITS), where)]
@@ -144,7 +148,7 @@ def tool_from_dict(doc: Any, where: str) -> Tool:
 
 def _tcp(value: Any, where: str, length: float, angle: float) -> NDArray[np.float64]:
     _check_keys(value, ("xyz", "rpy"), where, required=("xyz", "rpy"))
-    xyz = _vector(value["xyz"], f"{where}: xyz", 3) * length
+    xyz = _within_reach(_vector(value["xyz"], f"{where}: xyz", 3) * length, f"{where}: xyz")
     rpy = _vector(value["rpy"], f"{where}: rpy", 3) * angle
     R = Rotation.from_euler("xyz", rpy).as_matrix()
     return transform_from_rotation_translation(R, xyz)
@@ -156,11 +160,15 @@ def _geometry(value: Any, where: str, length: float, angle: float) -> ToolGeomet
     _check_keys(tip, ("points", "radius"), f"{where}: tip", required=("points", "radius"))
     parts = value.get("parts", [])
     if not isinstance(parts, list):
-        raise ToolFileError(f"{where}: parts: expected a list of parts, got {_kind(parts)}")
+        raise ToolFileError(
+            f"{where}: parts: expected a list of parts, got {describe_value(parts)}"
+        )
     built = tuple(
         _part(part, f"{where}: part {k + 1}", length, angle) for k, part in enumerate(parts)
     )
-    points = _points(tip["points"], f"{where}: tip: points") * length
+    points = _within_reach(
+        _points(tip["points"], f"{where}: tip: points") * length, f"{where}: tip"
+    )
     radius = check_finite_number(tip["radius"], f"{where}: tip: radius", ToolFileError) * length
     try:
         return ToolGeometry(points, radius, built)
@@ -173,7 +181,7 @@ def _part(value: Any, where: str, length: float, angle: float) -> PolylinePart |
     try:
         if kind == "cylinder":
             _check_keys(value, ("type", "points", "radius"), where, ("points", "radius"))
-            points = _points(value["points"], f"{where}: points") * length
+            points = _within_reach(_points(value["points"], f"{where}: points") * length, where)
             radius = check_finite_number(value["radius"], f"{where}: radius", ToolFileError)
             return PolylinePart(points, radius * length)
         if kind == "box":
@@ -188,18 +196,18 @@ def _part(value: Any, where: str, length: float, angle: float) -> PolylinePart |
         raise
     except InputError as err:
         raise ToolFileError(f"{where}: {err}") from err
-    raise ToolFileError(f"{where}: type: expected 'cylinder' or 'box', got {_kind(kind)}")
+    raise ToolFileError(f"{where}: type: expected 'cylinder' or 'box', got {describe_value(kind)}")
 
 
 def _check_keys(value: Any, allowed: tuple[str, ...], where: str, required: tuple[str, ...]):
     if not isinstance(value, dict):
         raise ToolFileError(
-            f"{where}: expected an object with {', '.join(required)}, got {_kind(value)}"
+            f"{where}: expected an object with {', '.join(required)}, got {describe_value(value)}"
         )
     unknown = sorted(set(value) - set(allowed))
     if unknown:
         raise ToolFileError(
-            f"{where}: unknown field {unknown[0]!r} (expected {', '.join(allowed)})"
+            f"{where}: unknown field {describe_value(unknown[0])} (expected {', '.join(allowed)})"
         )
     for key in required:
         if key not in value:
@@ -208,16 +216,26 @@ def _check_keys(value: Any, allowed: tuple[str, ...], where: str, required: tupl
 
 def _vector(value: Any, where: str, n: int) -> NDArray[np.float64]:
     if not (isinstance(value, list) and len(value) == n):
-        raise ToolFileError(f"{where}: expected a list of {n} numbers, got {_kind(value)}")
+        raise ToolFileError(f"{where}: expected a list of {n} numbers, got {describe_value(value)}")
     return np.array(
         [check_finite_number(v, f"{where}[{k}]", ToolFileError) for k, v in enumerate(value)]
     )
 
 
+def _within_reach(mm: NDArray[np.float64], where: str) -> NDArray[np.float64]:
+    """``mm`` unchanged, or an error when a coordinate is beyond :data:`MAX_TOOL_MM`."""
+    if np.max(np.abs(mm)) > MAX_TOOL_MM:
+        raise ToolFileError(
+            f"{where}: expected coordinates within ±{MAX_TOOL_MM:g} mm of the flange, "
+            f"got {np.max(np.abs(mm)):.3g} mm"
+        )
+    return mm
+
+
 def _points(value: Any, where: str) -> NDArray[np.float64]:
     if not (isinstance(value, list) and len(value) >= 2):
         raise ToolFileError(
-            f"{where}: expected a list of at least 2 points [x, y, z], got {_kind(value)}"
+            f"{where}: expected a list of at least 2 points [x, y, z], got {describe_value(value)}"
         )
     return np.stack([_vector(p, f"{where}: point {k + 1}", 3) for k, p in enumerate(value)])
 
@@ -229,23 +247,15 @@ def _text(doc: dict, key: str, where: str, required: bool = False) -> str:
             raise ToolFileError(f"{where}: {key}: missing (expected a text)")
         return ""
     if not isinstance(value, str) or (required and not value.strip()):
-        raise ToolFileError(f"{where}: {key}: expected a non-empty text, got {_kind(value)}")
+        raise ToolFileError(
+            f"{where}: {key}: expected a non-empty text, got {describe_value(value)}"
+        )
     return value
 
 
 def _choice(doc: dict, key: str, options: tuple[str, ...], where: str) -> str:
     expected = " or ".join(repr(o) for o in options)
     if doc.get(key) not in options:
-        got = "missing" if key not in doc else f"got {_kind(doc[key])}"
+        got = "missing" if key not in doc else f"got {describe_value(doc[key])}"
         raise ToolFileError(f"{where}: {key}: expected {expected}, {got}")
     return doc[key]
-
-
-def _kind(value: Any) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, (str, bool, int, float)):
-        return repr(value)
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    return "an object" if isinstance(value, dict) else type(value).__name__

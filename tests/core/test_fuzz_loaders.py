@@ -12,7 +12,6 @@ their modules exist. Each test asserts how many documents it ran; together at le
 from __future__ import annotations
 
 import copy
-import errno
 import importlib
 import json
 import os
@@ -237,38 +236,13 @@ def _field_pattern(seeds: list) -> re.Pattern:
     return re.compile(r"\b(" + "|".join(words) + r")\b|\b(pose|joint|row) \d+")
 
 
-def _long_message(err: BaseException) -> bool:
-    return isinstance(err, InputError) and len(str(err)) > MAX_MESSAGE
-
-
-#: Failures found by this fuzzer in files its author may not change, each with a strict-xfail
-#: test below holding the input: the fuzzer counts them instead of failing, until they are fixed.
-KNOWN_BUGS = {
-    "message echoes a huge value": lambda err: (
-        _long_message(err) and not isinstance(err, PoseSetFormatError)
-    ),
-    "overflow warning in a rotation check": lambda err: (
-        isinstance(err, RuntimeWarning) and "overflow" in str(err)
-    ),
-    "file name too long (OSError)": lambda err: (
-        isinstance(err, OSError) and err.errno == errno.ENAMETOOLONG
-    ),
-}
-
-
-def _known_bug(err: BaseException) -> str | None:
-    return next((name for name, matches in KNOWN_BUGS.items() if matches(err)), None)
-
-
 def _check_document(load, doc, fields: re.Pattern) -> str:
-    """Load ``doc``; return "loaded", "refused" or a known bug, failing on anything else."""
+    """Load ``doc``; return "loaded" or "refused", failing on anything else."""
     start = time.perf_counter()
     try:
         load(doc)
         outcome = "loaded"
-    except Exception as err:  # noqa: BLE001 - sorted below: the domain error or a known bug
-        if _known_bug(err):
-            return _known_bug(err)
+    except Exception as err:  # noqa: BLE001 - anything but the domain error fails below
         if not isinstance(err, InputError):
             raise
         message = str(err)
@@ -289,7 +263,7 @@ def _run(name: str, strategy, load, fields: re.Pattern, documents: int) -> dict[
     """
     batched = isinstance(strategy, st.SearchStrategy) and getattr(strategy, "batched", False)
     examples = -(-documents // PER_EXAMPLE) if batched else documents
-    tally = dict.fromkeys(["loaded", "refused", *KNOWN_BUGS], 0)
+    tally = dict.fromkeys(["loaded", "refused"], 0)
 
     @settings(max_examples=examples, **FUZZ)
     @given_(strategy.map(_batch))
@@ -511,7 +485,7 @@ def test_total_count():
     assert sum(COUNTS.values()) >= 10_000
 
 
-# -- known bugs in files this test's author may not change (see KNOWN_BUGS) ---------------------
+# -- bugs this fuzzer found, each pinned by its input ---------------------------------------------
 
 
 def _robot_doc(**changes) -> dict:
@@ -529,27 +503,23 @@ def _tool_doc(xyz) -> dict:
     return doc
 
 
-@pytest.mark.xfail(strict=True, reason="robot_io echoes a whole found text (1 MB message)")
 def test_robot_message_summarises_a_huge_value():
     with pytest.raises(InputError) as info:
         robot_from_dict(_robot_doc(convention="x" * 100_000), WHERE)
     assert len(str(info.value)) <= MAX_MESSAGE
 
 
-@pytest.mark.xfail(strict=True, reason="robot_io: base entry 1e308 overflows in the rigid check")
 def test_robot_base_with_huge_entries_is_refused_without_warning():
     base = [[1, 0, 0, 0], [1e308, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
     with pytest.raises(InputError, match="base"):
         robot_from_dict(_robot_doc(base=base), WHERE)
 
 
-@pytest.mark.xfail(strict=True, reason="load_robot: a 300-letter name raises OSError")
 def test_robot_name_too_long_for_a_file_name():
     with pytest.raises(InputError, match="unknown robot"):
         load_robot("x" * 300)
 
 
-@pytest.mark.xfail(strict=True, reason="sim.tools: tcp xyz of 1e308 overflows (RuntimeWarning)")
 def test_tool_with_huge_tcp_is_refused_without_warning():
     from tcfgui.sim.tools import tool_from_dict
 
@@ -557,7 +527,6 @@ def test_tool_with_huge_tcp_is_refused_without_warning():
         tool_from_dict(_tool_doc([1e308, 1e308, 1e308]), WHERE)
 
 
-@pytest.mark.xfail(strict=True, reason="sim.tools echoes a whole found text (1 MB message)")
 def test_tool_message_summarises_a_huge_value():
     from tcfgui.sim.tools import tool_from_dict
 
@@ -568,7 +537,6 @@ def test_tool_message_summarises_a_huge_value():
     assert len(str(info.value)) <= MAX_MESSAGE
 
 
-@pytest.mark.xfail(strict=True, reason="sim.exercise: a 300-letter robot name raises OSError")
 def test_exercise_robot_name_too_long_for_a_file_name():
     from tcfgui.sim.exercise import exercise_from_dict
 
@@ -576,7 +544,6 @@ def test_exercise_robot_name_too_long_for_a_file_name():
         exercise_from_dict(_exercise_doc(robot="x" * 300), WHERE)
 
 
-@pytest.mark.xfail(strict=True, reason="sim.exercise echoes a whole found text (1 MB message)")
 def test_exercise_message_summarises_a_huge_value():
     from tcfgui.sim.exercise import exercise_from_dict
 
