@@ -121,7 +121,8 @@ class PoseTablePanel(QWidget):
             | QAbstractItemView.EditTrigger.EditKeyPressed
         )
         header = table.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        # Sized once per refresh (ResizeToContents would re-measure on every cell change).
+        header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         header.setStretchLastSection(True)
         table.verticalHeader().setDefaultSectionSize(24)
         table.itemChanged.connect(self._on_item_changed)
@@ -214,6 +215,7 @@ class PoseTablePanel(QWidget):
                 self._fill_row(row, pose, residual)
         finally:
             self._syncing = False
+        self.table.resizeColumnsToContents()
         has_rows = bool(session.poses)
         for button in (self.goto_button, self.up_button, self.down_button, self.delete_button):
             button.setEnabled(has_rows)
@@ -228,17 +230,9 @@ class PoseTablePanel(QWidget):
         for column, text in enumerate(texts):
             if column == ROLE_COLUMN:
                 continue
-            item = self.table.item(row, column)
-            if item is None:
-                item = QTableWidgetItem()
-                self.table.setItem(row, column, item)
-            item.setText(text)
-            flags = Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled
-            if column == LABEL_COLUMN:
-                flags |= Qt.ItemFlag.ItemIsEditable
-            else:
-                item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            item.setFlags(flags)
+            item = self.table.item(row, column) or self._new_item(row, column)
+            if item.text() != text:  # each change repaints: only what changed
+                item.setText(text)
         combo = self.table.cellWidget(row, ROLE_COLUMN)
         if combo is None:
             combo = role_combo()
@@ -246,7 +240,19 @@ class PoseTablePanel(QWidget):
 
             combo.currentIndexChanged.connect(lambda _i, c=combo: self._on_combo(c))
             self.table.setCellWidget(row, ROLE_COLUMN, combo)
-        combo.setCurrentIndex(combo.findData(pose.role))
+        if combo.currentData() != pose.role:
+            combo.setCurrentIndex(combo.findData(pose.role))
+
+    def _new_item(self, row: int, column: int) -> QTableWidgetItem:
+        item = QTableWidgetItem()
+        flags = Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled
+        if column == LABEL_COLUMN:
+            flags |= Qt.ItemFlag.ItemIsEditable
+        else:
+            item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        item.setFlags(flags)
+        self.table.setItem(row, column, item)
+        return item
 
     def _on_combo(self, combo: QComboBox) -> None:
         for row in range(self.table.rowCount()):

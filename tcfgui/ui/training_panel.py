@@ -193,6 +193,9 @@ class TrainingPanel(QWidget):
         self.contact_label.setStyleSheet(CONTACT_STYLE if touching else NO_CONTACT_STYLE)
 
     def _on_controller_poses_changed(self) -> None:
+        if self._controller.exercise is None:  # the panel is shown in exercises only
+            self.advice_label.clear()
+            return
         T_touches = self._touch_flange_poses()
         std = predicted_tcp_std_mm(T_touches)
         lines = []

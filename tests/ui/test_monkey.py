@@ -22,11 +22,8 @@ from tcfgui.paths import resource_path
 
 SEED = 20260613
 N_ACTIONS = 5000
-#: The issue's target for one handler (s); the slowest is printed against it.
-TARGET_ACTION_S = 0.100
-#: What this test enforces on a shared 2-core machine: handlers that re-solve and refill the
-#: table and plots measured 100-170 ms under load (see the report in docs/benchmarks.md).
-MAX_ACTION_S = 0.250
+#: The issue's limit for one handler (s): no action may take longer.
+MAX_ACTION_S = 0.100
 #: Above this many poses, capture gives way to delete (keeps each auto-solve cheap).
 MAX_POSES = 10
 
@@ -285,10 +282,10 @@ def test_monkey(monkey_window, qtbot):
         ((max(t), name, len(t), sum(t) / len(t)) for name, t in timings.items()), reverse=True
     )
     count = sum(map(len, timings.values()))
-    over = sum(t > TARGET_ACTION_S for times in timings.values() for t in times)
+    over = sum(t > MAX_ACTION_S for times in timings.values() for t in times)
     print(
         f"\n{count} actions; slowest {slowest[0] * 1e3:.1f} ms ({slowest[1]}); "
-        f"{over} over the {TARGET_ACTION_S * 1e3:.0f} ms target"
+        f"{over} over the {MAX_ACTION_S * 1e3:.0f} ms target"
     )
     for worst, name, n, mean in report:
         print(f"  {name:18s} n={n:5d} mean {mean * 1e3:6.2f} ms  max {worst * 1e3:6.1f} ms")
