@@ -11,6 +11,8 @@ import importlib
 import sys
 import time
 
+from benchmarks.report import format_value
+
 MODULES = ("kinematics", "solver_speed", "accuracy", "scene_update", "startup")
 
 
@@ -31,10 +33,6 @@ def _rows(name: str) -> list[dict]:
         ]
 
 
-def _format_value(value) -> str:
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
-
-
 def main(names: list[str]) -> int:
     print("| benchmark | figure | value | target | met? |")
     print("| --- | --- | --- | --- | --- |")
@@ -42,7 +40,7 @@ def main(names: list[str]) -> int:
         start = time.perf_counter()
         for row in _rows(name):
             met = {True: "yes", False: "**no**", None: "—"}[row.get("met")]
-            value = f"{_format_value(row['value'])} {row.get('unit', '')}".strip()
+            value = f"{format_value(row['value'])} {row.get('unit', '')}".strip()
             if row.get("note"):
                 value += f" ({row['note']})"
             print(f"| {name} | {row['figure']} | {value} | {row.get('target', '')} | {met} |")

@@ -22,6 +22,7 @@ import time
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from benchmarks.report import print_rows
 from tcfgui.core.diagnostics import check_position_poses, tcp_information
 from tcfgui.core.errors import DegeneratePoseSetError
 from tcfgui.core.position import METHODS, solve_position
@@ -117,12 +118,7 @@ def run() -> list[dict]:
 
 def main() -> int:
     start = time.perf_counter()
-    rows = run()
-    width = max(len(row["figure"]) for row in rows)
-    print(f"{'figure':{width}}  {'value':>7}  target")
-    for row in rows:
-        met = "met" if row["met"] else "NOT met"
-        print(f"{row['figure']:{width}}  {row['value']:7.3f}  {row['target']} ({met})")
+    print_rows(run())
     print(f"σ = {SIGMA_MM} mm, ±{SPREAD_DEG:g}° spread, seed {SEED}, "
           f"{time.perf_counter() - start:.1f} s")  # fmt: skip
     return 0

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from benchmarks.report import print_rows, row
 from tcfgui.core.ik import jog_cartesian, solve_ik
 from tcfgui.core.robot_io import load_robot
 
@@ -63,10 +64,6 @@ def _median_ms(function, calls: int) -> float:
     return 1e3 * statistics.median(times)
 
 
-def _row(figure: str, value: float, unit: str, target: str = "", met: bool | None = None):
-    return {"figure": figure, "value": value, "unit": unit, "target": target, "met": met}
-
-
 def run() -> list[dict]:
     """Measure and return the figures (see module docstring)."""
     robot = load_robot("staubli-rx90")
@@ -107,34 +104,31 @@ def run() -> list[dict]:
         ik_times.append(time.perf_counter() - start)
 
     return [
-        _row(
+        row(
             f"batched FK, {N_BATCH} configurations",
             fk_rate,
             "configurations/s",
             f">= {FK_TARGET_PER_S:.0e}",
             fk_rate >= FK_TARGET_PER_S,
         ),
-        _row("naive per-configuration np.matmul FK", naive_rate, "configurations/s"),
-        _row("batched FK speed-up over the naive chain", fk_rate / naive_rate, "x"),
-        _row(f"batched Jacobian, {N_BATCH} configurations", jac_batch_ms, "ms"),
-        _row("Jacobian, one configuration (median)", jac_single_us, "µs"),
-        _row(
+        row("naive per-configuration np.matmul FK", naive_rate, "configurations/s"),
+        row("batched FK speed-up over the naive chain", fk_rate / naive_rate, "x"),
+        row(f"batched Jacobian, {N_BATCH} configurations", jac_batch_ms, "ms"),
+        row("Jacobian, one configuration (median)", jac_single_us, "µs"),
+        row(
             "Cartesian jog step, one (median)",
             jog_ms,
             "ms",
             f"<= {JOG_TARGET_MS} ms",
             jog_ms <= JOG_TARGET_MS,
         ),
-        _row("full-pose IK from a ±10° seed (median)", 1e3 * statistics.median(ik_times), "ms"),
-        _row("full-pose IK success from ±10° seeds", 100.0 * ik_ok / len(targets), "%"),
+        row("full-pose IK from a ±10° seed (median)", 1e3 * statistics.median(ik_times), "ms"),
+        row("full-pose IK success from ±10° seeds", 100.0 * ik_ok / len(targets), "%"),
     ]
 
 
 def main() -> int:
-    for row in run():
-        met = {True: "met", False: "NOT MET", None: ""}[row["met"]]
-        target = f"(target {row['target']}: {met})" if row["target"] else ""
-        print(f"{row['figure']:<46} {row['value']:>12.4g} {row['unit']:<18} {target}")
+    print_rows(run())
     return 0
 
 

@@ -17,6 +17,8 @@ import time
 
 import numpy as np
 
+from benchmarks.report import print_rows
+
 TARGET_UPDATE_MS = 2.0
 TARGET_RENDER_MS = 33.0
 POSES = 16
@@ -98,9 +100,7 @@ def run() -> list[dict]:
 
 
 def main() -> int:
-    for row in run():
-        met = "met" if row["met"] else "NOT met"
-        print(f"{row['figure']}: {row['value']:.3f} {row['unit']} (target {row['target']}, {met})")
+    print_rows(run())
     return 0
 
 

@@ -19,6 +19,7 @@ import time
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from benchmarks.report import print_rows
 from tcfgui.core.position import _fit_pivot, solve_position
 from tcfgui.core.transforms import transform_from_rotation_translation
 
@@ -95,10 +96,7 @@ def run() -> list[dict]:
 
 
 def main() -> int:
-    for row in run():
-        met = {True: "met", False: "NOT met", None: "for information"}[row["met"]]
-        target = f"target {row['target']}, " if row["target"] else ""
-        print(f"{row['figure']}: {row['value']:.4g} {row['unit']} ({target}{met})")
+    print_rows(run())
     return 0
 
 

@@ -48,12 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tcfgui.core.errors import DegeneratePoseSetError, InputError
-from tcfgui.core.transforms import (
-    determinant3,
-    nearest_rotation,
-    orthonormality_error,
-    rotation_angle_between,
-)
+from tcfgui.core.transforms import nearest_rotation, rigidity, rotation_angle_between
 
 FloatArray = NDArray[np.float64]
 
@@ -426,8 +421,7 @@ def _pose_problem(T: FloatArray) -> tuple[int, str] | None:
     """The first pose of ``T`` (n, 4, 4) that is not finite or not rigid, and why."""
     if not np.isfinite(T).all():
         return _first(~np.isfinite(T).all(axis=(1, 2))), "has a non-finite entry"
-    error = orthonormality_error(T[:, :3, :3])
-    det = determinant3(T[:, :3, :3])
+    error, det = rigidity(T[:, :3, :3])
     bad = (error > ROTATION_TOLERANCE) | (det < 0)
     if bad.any():
         i = _first(bad)

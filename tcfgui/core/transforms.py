@@ -44,29 +44,31 @@ def nearest_rotation(M: ArrayLike) -> FloatArray:
 
 def orthonormality_error(R: ArrayLike) -> NDArray[np.float64]:
     """Largest absolute entry of ``R^T R - I`` for each ``(..., 3, 3)`` matrix."""
+    return rigidity(R)[0]
+
+
+def rigidity(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`orthonormality_error` and the determinant of each ``(..., 3, 3)`` matrix.
+
+    Huge or non-finite entries give an infinite orthonormality error: they never pass.
+    """
     R = np.asarray(R, dtype=float)
     cols = _columns(R)
-    error = np.zeros(len(cols[0][0]))
-    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: an infinite error
+    a, b, c = cols
+    error = np.zeros(len(a[0]))
+    with np.errstate(over="ignore", invalid="ignore"):
         for j in range(3):
             for k in range(j, 3):
                 gram = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
                 error = np.maximum(error, np.abs(gram - (1.0 if j == k else 0.0)))
-    error[~np.isfinite(error)] = np.inf  # NaN or overflow never passes a tolerance
-    return error.reshape(R.shape[:-2])
-
-
-def determinant3(R: ArrayLike) -> NDArray[np.float64]:
-    """Determinant of each ``(..., 3, 3)`` matrix."""
-    R = np.asarray(R, dtype=float)
-    a, b, c = _columns(R)
-    with np.errstate(over="ignore", invalid="ignore"):
         det = (
             a[0] * (b[1] * c[2] - b[2] * c[1])
             + a[1] * (b[2] * c[0] - b[0] * c[2])
             + a[2] * (b[0] * c[1] - b[1] * c[0])
         )
-    return det.reshape(R.shape[:-2])
+    error[~np.isfinite(error)] = np.inf
+    shape = R.shape[:-2]
+    return error.reshape(shape), det.reshape(shape)
 
 
 def _columns(R: FloatArray) -> list[list[FloatArray]]:

@@ -54,5 +54,5 @@ def test_entrywise_checks_match_numpy(seed):
     M = rng.normal(size=(2, 5, 3, 3))
     E = np.swapaxes(M, -1, -2) @ M - np.eye(3)
     assert_allclose(tf.orthonormality_error(M), np.abs(E).max(axis=(-2, -1)), rtol=1e-12)
-    assert_allclose(tf.determinant3(M), np.linalg.det(M), rtol=1e-9, atol=1e-12)
+    assert_allclose(tf.rigidity(M)[1], np.linalg.det(M), rtol=1e-9, atol=1e-12)
     assert tf.orthonormality_error(np.eye(3)).shape == ()
