@@ -56,3 +56,11 @@ def test_entrywise_checks_match_numpy(seed):
     assert_allclose(tf.orthonormality_error(M), np.abs(E).max(axis=(-2, -1)), rtol=1e-12)
     assert_allclose(tf.rigidity(M)[1], np.linalg.det(M), rtol=1e-9, atol=1e-12)
     assert tf.orthonormality_error(np.eye(3)).shape == ()
+
+
+def test_huge_or_nan_entries_never_pass_the_rigidity_check():
+    M = np.eye(3)[None].repeat(3, axis=0)
+    M[0, 1, 0] = 1e308
+    M[1, 2, 2] = np.nan
+    error, _det = tf.rigidity(M)
+    assert error[0] == np.inf and error[1] == np.inf and error[2] == 0.0
