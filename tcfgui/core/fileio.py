@@ -107,6 +107,17 @@ def check_finite_number(value: Any, where: str, error: type[InputError] = InputE
     return number
 
 
+def check_known_fields(
+    doc: dict, allowed: tuple[str, ...], where: str, error: type[InputError] = InputError
+) -> None:
+    """Raise ``error`` naming ``where`` and the first field of ``doc`` not in ``allowed``."""
+    unknown = sorted(set(doc) - set(allowed), key=str)
+    if unknown:
+        raise error(
+            f"{where}: unknown field {describe_value(unknown[0])} (expected {', '.join(allowed)})"
+        )
+
+
 def shorten(text: str, limit: int = 30) -> str:
     """``text``, or its start and "..." when longer than ``limit`` characters."""
     return text if len(text) <= limit else text[: limit - 3] + "..."

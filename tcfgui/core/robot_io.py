@@ -16,7 +16,12 @@ import numpy as np
 
 from tcfgui.core.dh import CONVENTIONS, N_JOINTS, Joint, Robot
 from tcfgui.core.errors import RobotFileError
-from tcfgui.core.fileio import check_finite_number, describe_value, read_json_file
+from tcfgui.core.fileio import (
+    check_finite_number,
+    check_known_fields,
+    describe_value,
+    read_json_file,
+)
 from tcfgui.core.transforms import orthonormality_error
 from tcfgui.paths import builtin_names, builtin_or_path
 
@@ -150,12 +155,7 @@ def _joint(row: Any, where: str, length_scale: float, angle_scale: float) -> Joi
         raise RobotFileError(
             f"{where}: expected an object with alpha, a, d, got {describe_value(row)}"
         )
-    unknown = sorted(set(row) - set(JOINT_FIELDS))
-    if unknown:
-        raise RobotFileError(
-            f"{where}: unknown field {describe_value(unknown[0])} "
-            f"(expected {', '.join(JOINT_FIELDS)})"
-        )
+    check_known_fields(row, JOINT_FIELDS, where, RobotFileError)
     for key in ("alpha", "a", "d"):
         if key not in row:
             raise RobotFileError(f"{where}: {key}: missing (every joint needs alpha, a and d)")

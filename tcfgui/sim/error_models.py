@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tcfgui.core.dh import Robot
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import check_finite_number, describe_value
+from tcfgui.core.fileio import check_finite_number, check_known_fields, describe_value
 
 FIELDS = ("encoder_noise_deg", "dh_error_mm", "dh_error_deg", "jog_error", "seed")
 
@@ -147,12 +147,7 @@ class ErrorModel:
         """
         if not isinstance(doc, dict):
             raise error(f"{where}: expected an object with {', '.join(FIELDS)}")
-        unknown = sorted(set(doc) - set(FIELDS))
-        if unknown:
-            raise error(
-                f"{where}: unknown field {describe_value(unknown[0])} "
-                f"(expected {', '.join(FIELDS)})"
-            )
+        check_known_fields(doc, FIELDS, where, error)
         values: dict[str, Any] = {}
         for key in ("encoder_noise_deg", "dh_error_mm", "dh_error_deg"):
             if key in doc:

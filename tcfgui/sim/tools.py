@@ -21,7 +21,12 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from tcfgui.core.errors import InputError
-from tcfgui.core.fileio import check_finite_number, describe_value, read_json_file
+from tcfgui.core.fileio import (
+    check_finite_number,
+    check_known_fields,
+    describe_value,
+    read_json_file,
+)
 from tcfgui.core.transforms import transform_from_rotation_translation
 from tcfgui.paths import builtin_names, builtin_or_path
 from tcfgui.sim.scene import BoxPart, PolylinePart, ToolGeometry
@@ -112,11 +117,7 @@ def tool_from_dict(doc: Any, where: str) -> Tool:
     """
     if not isinstance(doc, dict):
         raise ToolFileError(f"{where}: expected a tool object {{...}}, got {describe_value(doc)}")
-    unknown = sorted(set(doc) - set(TOP_KEYS))
-    if unknown:
-        raise ToolFileError(
-            f"{where}: unknown field {describe_value(unknown[0])} (expected {', '.join(TOP_KEYS)})"
-        )
+    check_known_fields(doc, TOP_KEYS, where, ToolFileError)
     if doc.get("format") != FORMAT:
         raise ToolFileError(
             f"{where}: format: expected {FORMAT!r}, got {describe_value(doc.get('format'))}"
@@ -204,11 +205,7 @@ def _check_keys(value: Any, allowed: tuple[str, ...], where: str, required: tupl
         raise ToolFileError(
             f"{where}: expected an object with {', '.join(required)}, got {describe_value(value)}"
         )
-    unknown = sorted(set(value) - set(allowed))
-    if unknown:
-        raise ToolFileError(
-            f"{where}: unknown field {describe_value(unknown[0])} (expected {', '.join(allowed)})"
-        )
+    check_known_fields(value, allowed, where, ToolFileError)
     for key in required:
         if key not in value:
             raise ToolFileError(f"{where}: {key}: missing")
